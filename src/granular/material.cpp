@@ -1,0 +1,46 @@
+#include "granular/material.hpp"
+
+namespace regolith {
+
+Material mix_materials(const Material& a, const Material& b) {
+  Material m;
+  m.name = a.name + "|" + b.name;
+  m.density = 0.5 * (a.density + b.density);
+  m.restitution_normal = 0.5 * (a.restitution_normal + b.restitution_normal);
+  m.restitution_tangential = 0.5 * (a.restitution_tangential + b.restitution_tangential);
+  m.friction_static = 0.5 * (a.friction_static + b.friction_static);
+  m.friction_rolling = 0.5 * (a.friction_rolling + b.friction_rolling);
+  m.friction_twisting = 0.5 * (a.friction_twisting + b.friction_twisting);
+  m.restitution_rolling = 0.5 * (a.restitution_rolling + b.restitution_rolling);
+  m.restitution_twisting = 0.5 * (a.restitution_twisting + b.restitution_twisting);
+  return m;
+}
+
+std::vector<PairParams> resolve_pair_table(const std::vector<Material>& materials,
+                                           const ContactSettings& s,
+                                           const std::vector<MaterialPairOverride>& overrides) {
+  const std::size_t n = materials.size();
+  std::vector<PairParams> table(n * n);
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = 0; b < n; ++b) {
+      Material m = (a == b) ? materials[a] : mix_materials(materials[a], materials[b]);
+      for (const auto& o : overrides)
+        if ((o.a == a && o.b == b) || (o.a == b && o.b == a)) m = o.mixed;
+      PairParams& p = table[a * n + b];
+      p.k_n = s.k_n;
+      p.k_t = s.k_t_over_k_n * s.k_n;
+      p.damp_n = damping_per_sqrt_mass(p.k_n, m.restitution_normal);
+      p.damp_t = damping_per_sqrt_mass(p.k_t, m.restitution_tangential);
+      p.mu_s = m.friction_static;
+      p.mu_r = m.friction_rolling;
+      p.mu_t = m.friction_twisting;
+      p.k_r = s.k_r_over_k_t * p.k_t;
+      p.damp_r = damping_per_sqrt_mass(p.k_r, m.restitution_rolling);
+      p.k_tw = s.k_tw_over_k_t * p.k_t;
+      p.damp_tw = damping_per_sqrt_mass(p.k_tw, m.restitution_twisting);
+    }
+  }
+  return table;
+}
+
+}  // namespace regolith

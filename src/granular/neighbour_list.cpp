@@ -1,0 +1,208 @@
+#include "granular/neighbour_list.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace regolith {
+
+void NeighbourList::configure(const std::vector<double>& radius, double skin,
+                              double large_factor) {
+  skin_ = skin;
+  const std::size_t n = radius.size();
+  large_.assign(n, 0);
+  large_slots_.clear();
+  grid_radius_ = 0;
+  if (n == 0) return;
+  std::vector<double> sorted = radius;
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  const double limit = large_factor * sorted[n / 2];
+  for (std::size_t i = 0; i < n; ++i) {
+    if (radius[i] > limit) {
+      large_[i] = 1;
+      large_slots_.push_back(static_cast<std::uint32_t>(i));
+    } else {
+      grid_radius_ = std::max(grid_radius_, radius[i]);
+    }
+  }
+}
+
+double NeighbourList::max_displacement(const Particles& p) const {
+  if (reference_position.size() != p.size()) return std::numeric_limits<double>::infinity();
+  double d2 = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    d2 = std::max(d2, (p.position[i] - reference_position[i]).squaredNorm());
+  return std::sqrt(d2);
+}
+
+bool NeighbourList::needs_rebuild(const Particles& p, double wall_displacement) const {
+  const double d = max_displacement(p);
+  return 2.0 * d > skin_ || d + wall_displacement > skin_;
+}
+
+namespace {
+
+struct Grid {
+  Vec3 lo;
+  double cell;
+  int nx, ny, nz;
+  int index(const Vec3& x, int& cx, int& cy, int& cz) const {
+    cx = std::clamp(static_cast<int>((x.x() - lo.x()) / cell), 0, nx - 1);
+    cy = std::clamp(static_cast<int>((x.y() - lo.y()) / cell), 0, ny - 1);
+    cz = std::clamp(static_cast<int>((x.z() - lo.z()) / cell), 0, nz - 1);
+    return (cz * ny + cy) * nx + cx;
+  }
+};
+
+}  // namespace
+
+void NeighbourList::rebuild(const Particles& p, int threads) {
+  const std::size_t n = p.size();
+  if (large_.size() != n) configure(p.radius, skin_);
+  ++rebuilds;
+
+  // --- bin grid grains into cells (counting sort) ---
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = -lo;
+  std::size_t n_grid = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (large_[i]) continue;
+    lo = lo.cwiseMin(p.position[i]);
+    hi = hi.cwiseMax(p.position[i]);
+    ++n_grid;
+  }
+  Grid g;
+  g.cell = 2.0 * grid_radius_ + skin_;
+  if (n_grid == 0) {
+    lo.setZero();
+    hi.setZero();
+  }
+  g.lo = lo;
+  // A stray grain far from the bed must not blow up the cell count: coarsen if needed.
+  const double max_cells = 8.0 * static_cast<double>(n_grid) + 1000.0;
+  for (;;) {
+    const Vec3 ext = (hi - lo) / g.cell;
+    const double cells = (std::floor(ext.x()) + 1) * (std::floor(ext.y()) + 1) * (std::floor(ext.z()) + 1);
+    if (cells <= max_cells) break;
+    g.cell *= 1.5;
+  }
+  g.nx = static_cast<int>((hi.x() - lo.x()) / g.cell) + 1;
+  g.ny = static_cast<int>((hi.y() - lo.y()) / g.cell) + 1;
+  g.nz = static_cast<int>((hi.z() - lo.z()) / g.cell) + 1;
+  const std::size_t n_cells = static_cast<std::size_t>(g.nx) * g.ny * g.nz;
+  cell_start_.assign(n_cells + 1, 0);
+  grain_cell_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (large_[i]) continue;
+    int cx, cy, cz;
+    grain_cell_[i] = static_cast<std::uint32_t>(g.index(p.position[i], cx, cy, cz));
+    ++cell_start_[grain_cell_[i] + 1];
+  }
+  for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_grains_.resize(n_grid);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!large_[i]) cell_grains_[fill[grain_cell_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  // --- build rows: owners are split in contiguous chunks, one per thread ---
+  const int nt = std::max(1, threads);
+  std::vector<std::vector<std::uint32_t>> part(nt);
+  std::vector<std::uint32_t> count(n, 0);
+  const double skin = skin_;
+  const double reach_pad = grid_radius_ + skin;
+
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num();
+    const std::size_t i0 = n * t / nt, i1 = n * (t + 1) / nt;
+    std::vector<std::uint32_t>& out = part[t];
+    out.clear();
+    for (std::size_t i = i0; i < i1; ++i) {
+      const std::size_t row_begin = out.size();
+      const Vec3 xi = p.position[i];
+      const double ri = p.radius[i];
+      if (!large_[i]) {
+        int cx, cy, cz;
+        g.index(xi, cx, cy, cz);
+        for (int dz = -1; dz <= 1; ++dz) {
+          const int z = cz + dz;
+          if (z < 0 || z >= g.nz) continue;
+          for (int dy = -1; dy <= 1; ++dy) {
+            const int y = cy + dy;
+            if (y < 0 || y >= g.ny) continue;
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int x = cx + dx;
+              if (x < 0 || x >= g.nx) continue;
+              const std::size_t c = (static_cast<std::size_t>(z) * g.ny + y) * g.nx + x;
+              for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+                const std::uint32_t j = cell_grains_[k];
+                if (j <= i) continue;
+                const double cut = ri + p.radius[j] + skin;
+                if ((p.position[j] - xi).squaredNorm() < cut * cut) out.push_back(j);
+              }
+            }
+          }
+        }
+      } else {
+        // A large grain owns all its pairs: grid grains within reach, and larger-slot large grains.
+        const double reach = ri + reach_pad;
+        int x0, y0, z0, x1, y1, z1;
+        g.index(xi - Vec3::Constant(reach), x0, y0, z0);
+        g.index(xi + Vec3::Constant(reach), x1, y1, z1);
+        for (int z = z0; z <= z1; ++z)
+          for (int y = y0; y <= y1; ++y)
+            for (int x = x0; x <= x1; ++x) {
+              const std::size_t c = (static_cast<std::size_t>(z) * g.ny + y) * g.nx + x;
+              for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+                const std::uint32_t j = cell_grains_[k];
+                const double cut = ri + p.radius[j] + skin;
+                if ((p.position[j] - xi).squaredNorm() < cut * cut) out.push_back(j);
+              }
+            }
+        for (std::uint32_t j : large_slots_) {
+          if (j <= i) continue;
+          const double cut = ri + p.radius[j] + skin;
+          if ((p.position[j] - xi).squaredNorm() < cut * cut) out.push_back(j);
+        }
+      }
+      std::sort(out.begin() + row_begin, out.end());
+      count[i] = static_cast<std::uint32_t>(out.size() - row_begin);
+    }
+  }
+
+  std::vector<std::uint32_t> new_start(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) new_start[i + 1] = new_start[i] + count[i];
+  std::vector<std::uint32_t> new_partner(new_start[n]);
+  {
+    std::size_t off = 0;
+    for (int t = 0; t < nt; ++t) {
+      std::copy(part[t].begin(), part[t].end(), new_partner.begin() + off);
+      off += part[t].size();
+    }
+  }
+
+  // --- carry history: merge old and new rows (both sorted by partner) ---
+  std::vector<ContactHistory> new_history(new_partner.size());
+  const bool have_old = row_start.size() == n + 1;
+  if (have_old) {
+#pragma omp parallel for num_threads(nt) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t a = row_start[i];
+      const std::uint32_t a_end = row_start[i + 1];
+      for (std::uint32_t b = new_start[i]; b < new_start[i + 1] && a < a_end; ++b) {
+        while (a < a_end && partner[a] < new_partner[b]) ++a;
+        if (a < a_end && partner[a] == new_partner[b]) new_history[b] = history[a];
+      }
+    }
+  }
+  row_start.swap(new_start);
+  partner.swap(new_partner);
+  history.swap(new_history);
+  reference_position = p.position;
+}
+
+}  // namespace regolith

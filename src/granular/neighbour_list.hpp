@@ -1,0 +1,52 @@
+// Verlet neighbour list on a cell grid, with the contact history stored beside each entry.
+//
+// Rows are owned: entry (i, j) sits in row i. Grid grains own their partners with a larger slot;
+// large grains (radius above `large_factor` times the median, e.g. an impactor 30x the grain
+// size) are kept out of the grid so the cell size stays that of the bed, and own every pair
+// they take part in. Rows are sorted by partner, so history is carried across a rebuild by a
+// merge of the old and the new row. Cost per rebuild is linear in the number of grains.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "granular/contact_law.hpp"
+#include "granular/particles.hpp"
+
+namespace regolith {
+
+class NeighbourList {
+ public:
+  // Classifies grains (radii are constant over a run) and sets the skin (m).
+  void configure(const std::vector<double>& radius, double skin, double large_factor = 4.0);
+
+  // The skin criterion: rebuild once a grain may have closed the skin since the last rebuild,
+  // grains moving by up to `max_displacement` and walls by up to `wall_displacement` (m).
+  bool needs_rebuild(const Particles& p, double wall_displacement) const;
+  double max_displacement(const Particles& p) const;
+
+  // Builds the list from the current positions, carrying history of surviving entries.
+  void rebuild(const Particles& p, int threads);
+
+  std::size_t pair_count() const { return partner.size(); }
+  double skin() const { return skin_; }
+  bool is_large(std::size_t i) const { return large_[i] != 0; }
+  std::size_t large_count() const { return large_slots_.size(); }
+
+  // CSR storage, public because checkpoints save and restore it verbatim.
+  std::vector<std::uint32_t> row_start;  // (n+1)
+  std::vector<std::uint32_t> partner;    // (pairs)
+  std::vector<ContactHistory> history;   // (pairs)
+  std::vector<Vec3> reference_position;  // (n,3) m, positions at the last rebuild
+  std::int64_t rebuilds = 0;
+
+ private:
+  double skin_ = 0;
+  double grid_radius_ = 0;                 // m, largest radius of a grid grain
+  std::vector<std::uint8_t> large_;        // (n) 1 for large grains
+  std::vector<std::uint32_t> large_slots_;
+  // scratch kept between rebuilds to avoid reallocations
+  std::vector<std::uint32_t> cell_start_, cell_grains_, grain_cell_;
+};
+
+}  // namespace regolith

@@ -1,0 +1,61 @@
+// Spherical grains stored as a structure of arrays: one flat array per quantity, indexed by
+// particle slot. Slots are stable for the whole run; `id` is the user-visible identity.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace regolith {
+
+struct Particles {
+  // per-grain state, (n,3) or (n)
+  std::vector<Vec3> position;  // m
+  std::vector<Vec3> velocity;  // m/s
+  std::vector<Vec3> spin;      // angular velocity, rad/s
+  std::vector<Vec3> force;     // N, from the last force pass
+  std::vector<Vec3> torque;    // N m, about the grain centre, from the last force pass
+  // per-grain constants
+  std::vector<double> radius;        // m
+  std::vector<double> mass;          // kg
+  std::vector<double> inv_mass;      // 1/kg
+  std::vector<double> inv_inertia;   // 1/(kg m^2), solid sphere I = 2/5 m r^2
+  std::vector<std::uint16_t> material;
+  std::vector<std::int64_t> id;
+
+  std::size_t size() const { return radius.size(); }
+
+  // Appends one solid sphere of uniform density (kg/m^3).
+  void add(std::int64_t grain_id, const Vec3& x, const Vec3& v, const Vec3& w, double r,
+           double density, std::uint16_t mat) {
+    const double m = density * 4.0 / 3.0 * kPi * r * r * r;
+    position.push_back(x);
+    velocity.push_back(v);
+    spin.push_back(w);
+    force.push_back(Vec3::Zero());
+    torque.push_back(Vec3::Zero());
+    radius.push_back(r);
+    mass.push_back(m);
+    inv_mass.push_back(1.0 / m);
+    inv_inertia.push_back(1.0 / (0.4 * m * r * r));
+    material.push_back(mat);
+    id.push_back(grain_id);
+  }
+
+  void reserve(std::size_t n) {
+    position.reserve(n);
+    velocity.reserve(n);
+    spin.reserve(n);
+    force.reserve(n);
+    torque.reserve(n);
+    radius.reserve(n);
+    mass.reserve(n);
+    inv_mass.reserve(n);
+    inv_inertia.reserve(n);
+    material.reserve(n);
+    id.reserve(n);
+  }
+};
+
+}  // namespace regolith

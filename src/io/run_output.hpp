@@ -1,0 +1,54 @@
+// The run file: one HDF5 file per run holding snapshots, the time series and the resolved
+// scenario, an XDMF file beside it for ParaView, and the time series again as CSV.
+// Layout and units: docs/output.md. The file is written in HDF5's single-writer/multiple-reader
+// (SWMR) mode and flushed after every snapshot, so a crash leaves a readable file that ends at
+// the last flush, and Python can read it while the run goes on.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "granular/particles.hpp"
+
+namespace regolith {
+
+// One column of the time series: a scalar (width 1) or a vector (width 3).
+struct TimeSeriesColumn {
+  std::string name;         // e.g. "kinetic_energy", "wall_force/floor"
+  std::string unit;         // e.g. "J", "N"
+  int width = 1;            // 1 or 3
+  std::string description;  // one line, stored as an attribute
+};
+
+class RunOutput {
+ public:
+  // Creates DIR (if needed), DIR/STEM.h5, DIR/STEM.xdmf and DIR/STEM_timeseries.csv.
+  // The grains' constant fields (id, radius, material) are taken from `grains` now; every later
+  // snapshot must have the same number of grains.
+  RunOutput(const std::filesystem::path& dir, const std::string& stem,
+            const std::string& resolved_scenario_toml, const std::vector<std::string>& material_names,
+            const Particles& grains, std::vector<TimeSeriesColumn> columns);
+  ~RunOutput();
+  RunOutput(const RunOutput&) = delete;
+  RunOutput& operator=(const RunOutput&) = delete;
+
+  // Appends a snapshot (position, velocity, spin of every grain) and flushes the file.
+  void write_snapshot(double time_s, std::int64_t step, const Particles& grains);
+  // Appends one row: `values` holds the columns in order, vectors as 3 consecutive numbers.
+  void append_row(double time_s, std::int64_t step, const std::vector<double>& values);
+  // Flushes HDF5 and CSV (rows are also flushed on every snapshot and on close).
+  void flush();
+
+  std::filesystem::path h5_path() const;
+  std::filesystem::path xdmf_path() const;
+  std::filesystem::path csv_path() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace regolith

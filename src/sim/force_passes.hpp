@@ -1,0 +1,43 @@
+// The two contact passes of a step, each instantiated for every combination of sub-models and
+// reached through one dispatch table (no per-contact branching on the model).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "granular/contact_law.hpp"
+#include "granular/neighbour_list.hpp"
+#include "granular/particles.hpp"
+#include "walls/wall.hpp"
+#include "walls/wall_contacts.hpp"
+
+namespace regolith {
+
+struct PassStats {
+  std::int64_t contacts = 0;
+  double max_overlap_ratio = 0;
+};
+
+// Shared inputs of a pass.
+struct PassContext {
+  const PairParams* pair_table;  // [a * n_materials + b]
+  std::size_t n_materials;
+  double dt;  // s
+  int threads;
+};
+
+// Grain-grain contacts over the neighbour list. Adds forces and torques to `grains` (thread 0)
+// and to the per-thread buffers (threads 1..T-1); the caller reduces the buffers.
+using PairPass = PassStats (*)(Particles& grains, NeighbourList& list, const PassContext& ctx,
+                               std::vector<std::vector<Vec3>>& force_buffer,
+                               std::vector<std::vector<Vec3>>& torque_buffer);
+
+// Grain-wall contacts of one wall over its candidate list. Adds to the grains' force and
+// torque directly (a grain appears once per list) and returns the wall's force and torque.
+using WallPass = PassStats (*)(Particles& grains, const Wall& wall, WallContactList& list,
+                               const PassContext& ctx, Vec3& wall_force, Vec3& wall_torque);
+
+PairPass pair_pass_for(const ContactModelChoice& models);
+WallPass wall_pass_for(const ContactModelChoice& models);
+
+}  // namespace regolith

@@ -1,0 +1,88 @@
+// The simulation: grains, walls and their contacts advanced by one leapfrog step at a time.
+// `Simulation::step` reads top to bottom as the data flow of a step (docs: README, Architecture).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/profile.hpp"
+#include "granular/contact_law.hpp"
+#include "granular/material.hpp"
+#include "granular/neighbour_list.hpp"
+#include "granular/particles.hpp"
+#include "io/checkpoint.hpp"
+#include "walls/wall.hpp"
+#include "walls/wall_contacts.hpp"
+
+namespace regolith {
+
+struct SimulationSettings {
+  double dt = 1e-5;                  // s
+  Vec3 gravity = Vec3::Zero();       // m/s^2
+  double skin = 0;                   // m, Verlet skin
+  int threads = 1;
+  ContactModelChoice models;
+  double max_overlap_ratio = 0.1;    // overlap / radius that counts as a blow-up
+};
+
+// Per-step quantities computed in the force pass at no extra cost.
+struct StepDiagnostics {
+  std::int64_t contacts = 0;        // grain-grain contacts with overlap
+  std::int64_t wall_contacts = 0;   // grain-wall contacts with overlap
+  double max_overlap_ratio = 0;     // max over contacts of overlap / smaller radius
+  std::vector<Vec3> wall_force;     // N, total force of grains on each wall
+  std::vector<Vec3> wall_torque;    // N m, about each wall's current origin
+};
+
+class Simulation {
+ public:
+  Simulation(Particles grains, std::vector<Wall> walls, std::vector<Material> materials,
+             const ContactSettings& contact, const std::vector<MaterialPairOverride>& overrides,
+             const SimulationSettings& settings);
+
+  // Places walls at `time`, builds the lists and computes the first forces.
+  void initialize();
+  // Restores lists, history, forces and time from a checkpoint instead (bit-identical restart).
+  void restore(const CheckpointState& state);
+  CheckpointState checkpoint(const std::string& scenario_toml) const;
+
+  // One leapfrog kick-drift-kick step. Throws InstabilityError on NaN or runaway overlap.
+  void step();
+
+  double kinetic_energy() const;  // J, translational + rotational
+  double time() const { return time_; }
+  std::int64_t step_index() const { return step_index_; }
+  const SimulationSettings& settings() const { return settings_; }
+  const StepDiagnostics& diagnostics() const { return diag_; }
+  Profile& profile() { return profile_; }
+  const std::vector<PairParams>& pair_table() const { return pair_table_; }
+  std::size_t material_count() const { return materials_.size(); }
+  const std::vector<Material>& materials() const { return materials_; }
+  const NeighbourList& neighbours() const { return neighbours_; }
+
+  Particles grains;
+  std::vector<Wall> walls;
+
+ private:
+  void kick(double half_dt);
+  void drift(double dt);
+  void move_walls();
+  void update_lists();
+  void compute_forces();
+
+  SimulationSettings settings_;
+  std::vector<Material> materials_;
+  std::vector<PairParams> pair_table_;
+  NeighbourList neighbours_;
+  std::vector<WallContactList> wall_lists_;
+  double time_ = 0;
+  double last_rebuild_time_ = 0;
+  std::int64_t step_index_ = 0;
+  StepDiagnostics diag_;
+  Profile profile_;
+  // per-thread force and torque buffers for threads 1..T-1 (thread 0 writes the grains' arrays)
+  std::vector<std::vector<Vec3>> force_buffer_, torque_buffer_;
+};
+
+}  // namespace regolith

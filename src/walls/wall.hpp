@@ -1,0 +1,82 @@
+// Analytic walls: primitives with a pose that follows a prescribed motion. Each primitive answers
+// one question, "where is my surface closest to this point?", and the grain-wall contact pass
+// (walls/wall_contacts.hpp) turns the answer into a contact with the common contact law.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace regolith {
+
+enum class WallShape {
+  kPlane,         // infinite half-space; grains live on the +normal side
+  kRectangle,     // finite thin plate, two-sided
+  kAxisymmetric,  // surface of revolution of a segment (disk, annulus, cylinder, cone)
+  kSphereShell,   // spherical shell
+};
+
+// Which side of a surface grains may occupy. Two-sided surfaces push a grain away from
+// whichever side it touches; one-sided surfaces push a grain that crossed them back.
+enum class WallSide { kBoth, kInner, kOuter };
+
+enum class MotionKind { kFixed, kConstantVelocity, kOscillation, kRotation };
+
+struct WallMotion {
+  MotionKind kind = MotionKind::kFixed;
+  Vec3 velocity = Vec3::Zero();       // m/s (constant_velocity)
+  Vec3 direction = Vec3::UnitZ();     // unit (oscillation)
+  double amplitude = 0;               // m (oscillation)
+  double angular_frequency = 0;       // rad/s (oscillation): x = A sin(w t + phase)
+  double phase = 0;                   // rad (oscillation)
+  Vec3 axis = Vec3::UnitZ();          // unit (rotation)
+  Vec3 axis_point = Vec3::Zero();     // m, a point on the rotation axis
+  double angular_velocity = 0;        // rad/s (rotation)
+};
+
+// Closest point of a wall surface to a point.
+struct SurfacePoint {
+  Vec3 point;        // m, on the surface
+  Vec3 normal;       // unit, from the query point towards the surface (the contact normal)
+  double distance;   // m, from the query point to the surface; negative once a one-sided
+                     // surface has been crossed
+};
+
+struct Wall {
+  std::string name;
+  WallShape shape = WallShape::kPlane;
+  WallSide side = WallSide::kBoth;
+  std::uint16_t material = 0;
+  WallMotion motion;
+
+  // Geometry in the wall frame (columns e1, e2, e3 of `frame0`; e3 is the plane normal or the
+  // axis of revolution), placed at origin0 at t = 0.
+  Vec3 origin0 = Vec3::Zero();
+  Mat3 frame0 = Mat3::Identity();
+  double half_length_1 = 0, half_length_2 = 0;  // m, rectangle half extents along e1, e2
+  // Axisymmetric profile: segment from (rho0, z0) to (rho1, z1), rho radial, z along e3.
+  double rho0 = 0, z0 = 0, rho1 = 0, z1 = 0;
+  double shell_radius = 0;  // m
+
+  // Current pose and velocity field, set by `move_to(t)`.
+  Vec3 origin = Vec3::Zero();
+  Mat3 frame = Mat3::Identity();
+  Vec3 linear_velocity = Vec3::Zero();   // m/s of the point `origin`
+  Vec3 angular_velocity = Vec3::Zero();  // rad/s
+
+  // Sets the pose at time t (analytic in t, so no drift accumulates over a long run).
+  void move_to(double t);
+  // Velocity of the wall material at a point (m/s).
+  Vec3 velocity_at(const Vec3& x) const { return linear_velocity + angular_velocity.cross(x - origin); }
+  // Closest surface point to x in the current pose.
+  SurfacePoint closest(const Vec3& x) const;
+  // Radius of a sphere about `origin` containing the surface (infinite for a plane).
+  double extent() const;
+  // An upper bound on how far any surface point moves between times t0 and t1 (m).
+  double displacement_bound(double t0, double t1) const;
+};
+
+}  // namespace regolith

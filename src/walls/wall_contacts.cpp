@@ -1,0 +1,36 @@
+#include "walls/wall_contacts.hpp"
+
+#include <omp.h>
+
+namespace regolith {
+
+void rebuild_wall_lists(const Particles& p, const std::vector<Wall>& walls, double skin,
+                        std::vector<WallContactList>& lists, int threads) {
+  lists.resize(walls.size());
+  const std::size_t n = p.size();
+  const int nt = std::max(1, threads);
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const Wall& wall = walls[w];
+    std::vector<std::vector<std::uint32_t>> part(nt);
+#pragma omp parallel num_threads(nt)
+    {
+      const int t = omp_get_thread_num();
+      const std::size_t i0 = n * t / nt, i1 = n * (t + 1) / nt;
+      for (std::size_t i = i0; i < i1; ++i)
+        if (wall.closest(p.position[i]).distance < p.radius[i] + skin)
+          part[t].push_back(static_cast<std::uint32_t>(i));
+    }
+    WallContactList fresh;
+    for (auto& v : part) fresh.grain.insert(fresh.grain.end(), v.begin(), v.end());
+    fresh.history.resize(fresh.grain.size());
+    const WallContactList& old = lists[w];
+    std::size_t a = 0;
+    for (std::size_t b = 0; b < fresh.grain.size() && a < old.grain.size(); ++b) {
+      while (a < old.grain.size() && old.grain[a] < fresh.grain[b]) ++a;
+      if (a < old.grain.size() && old.grain[a] == fresh.grain[b]) fresh.history[b] = old.history[a];
+    }
+    lists[w] = std::move(fresh);
+  }
+}
+
+}  // namespace regolith
