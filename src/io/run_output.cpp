@@ -1,0 +1,643 @@
+// RunOutput: the run file STEM.h5 (HDF5 in SWMR mode), its XDMF index STEM.xdmf for ParaView and
+// the time series again as STEM_timeseries.csv. Schema, units and how to read it: docs/output.md.
+//
+// Why the writes are ordered the way they are:
+//  - HDF5's SWMR mode forbids creating objects or attributes once it is on, so the constructor
+//    creates every group, dataset and attribute up front and only then starts SWMR writing;
+//    afterwards the file only grows by H5Dset_extent.
+//  - Time-series rows are buffered in memory and written in batches (on every snapshot, on
+//    flush(), on close, and whenever kRowBatch rows have piled up): a row per step written
+//    straight to HDF5 would cost one H5Dset_extent + H5Dwrite per column per step.
+//  - A snapshot is written and flushed before the XDMF file names it, so ParaView never sees a
+//    grid whose data is not in the file yet; the XDMF file is replaced by rename, never edited.
+#include "io/run_output.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <iostream>
+#include <set>
+#include <stdexcept>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+#ifndef REGOLITH_VERSION
+// The build is expected to define this from the CMake project version.
+#define REGOLITH_VERSION "unknown"
+#endif
+
+namespace regolith {
+namespace {
+
+// Position, velocity and spin are written straight from std::vector<Vec3>: that needs three
+// packed doubles per element, no padding.
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
+
+// Rows buffered before they are written to HDF5 even without a snapshot or flush().
+constexpr std::size_t kRowBatch = 4096;
+// Rows per chunk of a time-series dataset: 32 KiB per scalar column.
+constexpr hsize_t kRowsPerChunk = 4096;
+// CSV text buffered before it is written out between flushes.
+constexpr std::size_t kCsvBatchBytes = 1 << 20;
+// gzip level of the snapshot datasets; 0 = off. Off by default because compression costs more
+// time than the run can spare at every snapshot, and positions of settled grains compress badly.
+// Not yet exposed through RunOutput's constructor (docs/output.md).
+constexpr int kSnapshotGzipLevel = 0;
+
+constexpr const char* kUnitsNote =
+    "SI units throughout (m, s, kg, N, J, rad); every dataset has a 'unit' attribute; "
+    "'1' marks a dimensionless number, count or index, '' marks text";
+
+// ---- HDF5 plumbing --------------------------------------------------------------------------
+
+// Owns one HDF5 identifier and closes it with the matching H5?close.
+class Hid {
+ public:
+  Hid() = default;
+  Hid(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Hid(Hid&& o) noexcept : id_(std::exchange(o.id_, H5I_INVALID_HID)), close_(o.close_) {}
+  Hid& operator=(Hid&& o) noexcept {
+    if (this != &o) {
+      reset();
+      id_ = std::exchange(o.id_, H5I_INVALID_HID);
+      close_ = o.close_;
+    }
+    return *this;
+  }
+  Hid(const Hid&) = delete;
+  Hid& operator=(const Hid&) = delete;
+  ~Hid() { reset(); }
+  void reset() {
+    if (id_ >= 0 && close_ != nullptr) close_(id_);
+    id_ = H5I_INVALID_HID;
+  }
+  hid_t get() const { return id_; }
+  hid_t release() { return std::exchange(id_, H5I_INVALID_HID); }
+  operator hid_t() const { return id_; }  // NOLINT: handles are passed to the C API everywhere
+
+ private:
+  hid_t id_ = H5I_INVALID_HID;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+// Turns HDF5's automatic error printing off for a scope: errors are reported through exceptions
+// that carry the text of the HDF5 error stack instead.
+class QuietHdf5Errors {
+ public:
+  QuietHdf5Errors() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+  QuietHdf5Errors(const QuietHdf5Errors&) = delete;
+  QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
+// The descriptions on HDF5's error stack, innermost (most specific) first.
+std::string hdf5_error_text() {
+  std::string text;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_UPWARD,
+      [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+        auto& s = *static_cast<std::string*>(out);
+        if (e->desc != nullptr && e->desc[0] != '\0') {
+          if (!s.empty()) s += "; ";
+          s += e->desc;
+        }
+        return 0;
+      },
+      &text);
+  return text.empty() ? std::string("no HDF5 error details") : text;
+}
+
+// Fixed-length UTF-8 string type of `size` bytes (at least 1: HDF5 has no empty string type).
+// Null-padded rather than null-terminated so a string may fill its type exactly. Fixed-length
+// rather than variable-length strings because SWMR does not support variable-length data.
+Hid string_type(std::size_t size) {
+  Hid t(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(t, size == 0 ? 1 : size);
+  H5Tset_strpad(t, H5T_STR_NULLPAD);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return t;
+}
+
+std::string format_double(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest text that reads back exact
+  return std::string(buf, r.ptr);
+}
+
+// RFC 4180 quoting, needed only if a column name or unit holds a comma, quote or newline.
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + "\"";
+}
+
+std::string xml_escape(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// Column names become HDF5 paths below /timeseries ("wall_force/floor" -> group wall_force,
+// dataset floor); reject what cannot be one or would clash with another column.
+void validate_columns(const std::vector<TimeSeriesColumn>& columns) {
+  std::set<std::string> names;
+  for (const auto& c : columns) {
+    const std::string& n = c.name;
+    auto bad = [&](const std::string& why) {
+      throw std::invalid_argument("RunOutput: time-series column '" + n + "': " + why);
+    };
+    if (c.width != 1 && c.width != 3) bad("width must be 1 or 3, got " + std::to_string(c.width));
+    if (n.empty()) bad("empty name");
+    if (n.front() == '/' || n.back() == '/' || n.find("//") != std::string::npos)
+      bad("empty path component");
+    std::size_t start = 0;
+    while (start <= n.size()) {
+      const std::size_t end = std::min(n.find('/', start), n.size());
+      const std::string part = n.substr(start, end - start);
+      if (part == "." || part == "..") bad("path component '" + part + "'");
+      start = end + 1;
+    }
+    if (n == "time" || n == "step") bad("name reserved for the time and step columns");
+    if (!names.insert(n).second) bad("duplicate name");
+  }
+  // "a" and "a/b" cannot both exist: "a" would have to be a dataset and a group.
+  for (const auto& a : names)
+    for (const auto& b : names)
+      if (b.size() > a.size() && b.compare(0, a.size(), a) == 0 && b[a.size()] == '/')
+        throw std::invalid_argument("RunOutput: time-series column '" + a +
+                                    "' clashes with column '" + b + "' (a name is a prefix group)");
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+struct RunOutput::Impl {
+  std::filesystem::path h5_path, xdmf_path, csv_path;
+  std::string h5_name;  // file name only: the XDMF file refers to it relative to itself
+  std::vector<TimeSeriesColumn> columns;
+  std::size_t row_width = 0;  // numbers per row, vectors counted as 3
+  hsize_t n_grains = 0;
+
+  Hid file;
+  Hid snap_time, snap_step, snap_position, snap_velocity, snap_spin;
+  Hid ts_time, ts_step;
+  std::vector<Hid> ts_columns;  // same order as `columns`
+
+  std::vector<double> snapshot_times;  // s, one per snapshot written, for the XDMF file
+  hsize_t rows_in_file = 0;            // time-series rows already in HDF5
+
+  // Rows not yet in HDF5; per-column data as row-major (rows, width).
+  std::vector<double> pending_time;
+  std::vector<std::int64_t> pending_step;
+  std::vector<std::vector<double>> pending_values;
+
+  std::FILE* csv = nullptr;
+  std::string csv_pending;  // whole rows only, so a crash cannot leave half a row in the file
+
+  ~Impl() {
+    if (csv != nullptr) std::fclose(csv);
+  }
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error(h5_path.string() + ": " + what + ": " + hdf5_error_text());
+  }
+  void check(herr_t status, const std::string& what) const {
+    if (status < 0) fail(what);
+  }
+  Hid checked(hid_t id, herr_t (*close)(hid_t), const std::string& what) const {
+    if (id < 0) fail(what);
+    return Hid(id, close);
+  }
+
+  void write_string_attribute(hid_t obj, const char* name, const std::string& value) const {
+    Hid type = string_type(value.size());
+    Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace");
+    Hid attr = checked(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                       std::string("create attribute ") + name);
+    const std::string padded = value.empty() ? std::string(1, '\0') : value;
+    check(H5Awrite(attr, type, padded.data()), std::string("write attribute ") + name);
+  }
+
+  template <class T>
+  void write_scalar_attribute(hid_t obj, const char* name, hid_t file_type, hid_t mem_type,
+                              T value) const {
+    Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace");
+    Hid attr = checked(H5Acreate2(obj, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT),
+                       H5Aclose, std::string("create attribute ") + name);
+    check(H5Awrite(attr, mem_type, &value), std::string("write attribute ") + name);
+  }
+
+  void describe(hid_t obj, const std::string& unit, const std::string& description) const {
+    write_string_attribute(obj, "unit", unit);
+    write_string_attribute(obj, "description", description);
+  }
+
+  // A fixed-size dataset written once, at creation.
+  void write_fixed(hid_t loc, const char* name, hid_t file_type, hid_t mem_type, int rank,
+                   const hsize_t* dims, const void* data, const std::string& unit,
+                   const std::string& description) const {
+    Hid space = checked(H5Screate_simple(rank, dims, nullptr), H5Sclose, "create dataspace");
+    Hid dset = checked(H5Dcreate2(loc, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT,
+                                  H5P_DEFAULT),
+                       H5Dclose, std::string("create dataset ") + name);
+    hsize_t count = 1;
+    for (int i = 0; i < rank; ++i) count *= dims[i];
+    if (count > 0)
+      check(H5Dwrite(dset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
+            std::string("write dataset ") + name);
+    describe(dset, unit, description);
+  }
+
+  // An empty dataset extensible along its first axis; the other axes are `tail` (rank-1 of
+  // them). `chunk_rows` rows per chunk.
+  Hid create_extensible(hid_t loc, const std::string& name, hid_t file_type, int rank,
+                        const hsize_t* tail, hsize_t chunk_rows, int gzip_level, hid_t lcpl,
+                        const std::string& unit, const std::string& description) const {
+    hsize_t dims[3] = {0, 0, 0}, maxdims[3] = {H5S_UNLIMITED, 0, 0}, chunk[3] = {chunk_rows, 0, 0};
+    for (int i = 1; i < rank; ++i) {
+      dims[i] = tail[i - 1];
+      // A chunk must be at least one element along each axis and no larger than a fixed axis,
+      // so an axis of length 0 (no grains) is given room for one.
+      maxdims[i] = std::max<hsize_t>(tail[i - 1], 1);
+      chunk[i] = maxdims[i];
+    }
+    Hid space = checked(H5Screate_simple(rank, dims, maxdims), H5Sclose, "create dataspace");
+    Hid dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "create property list");
+    check(H5Pset_chunk(dcpl, rank, chunk), "set chunk size of " + name);
+    if (gzip_level > 0) {
+      check(H5Pset_shuffle(dcpl), "set shuffle filter of " + name);
+      check(H5Pset_deflate(dcpl, unsigned(gzip_level)), "set gzip filter of " + name);
+    }
+    Hid dset = checked(H5Dcreate2(loc, name.c_str(), file_type, space, lcpl, dcpl, H5P_DEFAULT),
+                       H5Dclose, "create dataset " + name);
+    describe(dset, unit, description);
+    return dset;
+  }
+
+  // Grows `dset` along its first axis from `old_rows` to old_rows + rows and writes `data`
+  // (rows x tail, row-major) into the new part.
+  void append(hid_t dset, int rank, hsize_t old_rows, hsize_t rows, hid_t mem_type,
+              const void* data, const char* what) const {
+    hsize_t dims[3] = {old_rows + rows, 0, 0}, start[3] = {old_rows, 0, 0},
+            count[3] = {rows, 0, 0};
+    {
+      Hid space = checked(H5Dget_space(dset), H5Sclose, std::string("get dataspace of ") + what);
+      hsize_t cur[3];
+      H5Sget_simple_extent_dims(space, cur, nullptr);
+      for (int i = 1; i < rank; ++i) dims[i] = count[i] = cur[i];
+    }
+    check(H5Dset_extent(dset, dims), std::string("extend ") + what);
+    hsize_t total = rows;
+    for (int i = 1; i < rank; ++i) total *= count[i];
+    if (total == 0) return;
+    Hid file_space = checked(H5Dget_space(dset), H5Sclose, std::string("get dataspace of ") + what);
+    check(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, count, nullptr),
+          std::string("select rows of ") + what);
+    Hid mem_space = checked(H5Screate_simple(rank, count, nullptr), H5Sclose, "create dataspace");
+    check(H5Dwrite(dset, mem_type, mem_space, file_space, H5P_DEFAULT, data),
+          std::string("write ") + what);
+  }
+
+  void write_pending_rows() {
+    const hsize_t rows = pending_time.size();
+    if (rows == 0) return;
+    // Columns before time, so a SWMR reader that sizes the series by /timeseries/time finds every
+    // column at least that long.
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      append(ts_columns[c], columns[c].width == 1 ? 1 : 2, rows_in_file, rows, H5T_NATIVE_DOUBLE,
+             pending_values[c].data(), columns[c].name.c_str());
+    append(ts_step, 1, rows_in_file, rows, H5T_NATIVE_INT64, pending_step.data(),
+           "/timeseries/step");
+    append(ts_time, 1, rows_in_file, rows, H5T_NATIVE_DOUBLE, pending_time.data(),
+           "/timeseries/time");
+    rows_in_file += rows;
+    pending_time.clear();
+    pending_step.clear();
+    for (auto& v : pending_values) v.clear();
+  }
+
+  void write_csv_pending() {
+    if (!csv_pending.empty()) {
+      const std::size_t n = std::fwrite(csv_pending.data(), 1, csv_pending.size(), csv);
+      if (n != csv_pending.size())
+        throw std::runtime_error(csv_path.string() + ": write failed");
+      csv_pending.clear();
+    }
+    if (std::fflush(csv) != 0) throw std::runtime_error(csv_path.string() + ": write failed");
+  }
+
+  void flush_all() {
+    write_pending_rows();
+    check(H5Fflush(file, H5F_SCOPE_LOCAL), "flush");
+    write_csv_pending();
+  }
+
+  // The whole XDMF file for the snapshots written so far. Every grid names the current extent of
+  // /snapshots/position, which grows with each snapshot, so all grids are regenerated each time.
+  std::string xdmf_text() const {
+    const std::string n = std::to_string(n_grains);
+    const std::string s = std::to_string(snapshot_times.size());
+    const std::string h5 = xml_escape(h5_name);
+    std::string x;
+    x += "<?xml version=\"1.0\" ?>\n";
+    x += "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n";
+    x += "<!-- Written by regolith (docs/output.md); data in " + h5 + " -->\n";
+    x += "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n";
+    x += "  <Domain>\n";
+    x += "    <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    auto node_attribute = [&](const char* name, const char* type, const std::string& data_item) {
+      x += std::string("        <Attribute Name=\"") + name + "\" AttributeType=\"" + type +
+           "\" Center=\"Node\">\n";
+      x += data_item;
+      x += "        </Attribute>\n";
+    };
+    auto constant = [&](const char* path, const char* number_type, const char* precision) {
+      return std::string("          <DataItem Dimensions=\"") + n + "\" NumberType=\"" +
+             number_type + "\" Precision=\"" + precision + "\" Format=\"HDF\">" + h5 + ":" + path +
+             "</DataItem>\n";
+    };
+    for (std::size_t i = 0; i < snapshot_times.size(); ++i) {
+      // snapshot i of an (S,N,3) dataset: start (i,0,0), stride (1,1,1), count (1,N,3)
+      auto slab = [&](const char* path, const char* indent) {
+        const std::string in = indent;
+        return in + "<DataItem ItemType=\"HyperSlab\" Dimensions=\"1 " + n +
+               " 3\" Type=\"HyperSlab\">\n" + in +
+               "  <DataItem Dimensions=\"3 3\" Format=\"XML\" NumberType=\"UInt\">" +
+               std::to_string(i) + " 0 0 1 1 1 1 " + n + " 3</DataItem>\n" + in +
+               "  <DataItem Dimensions=\"" + s + " " + n +
+               " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + h5 + ":" + path +
+               "</DataItem>\n" + in + "</DataItem>\n";
+      };
+      char name[32];
+      std::snprintf(name, sizeof name, "snapshot_%06zu", i);
+      x += std::string("      <Grid Name=\"") + name + "\" GridType=\"Uniform\">\n";
+      x += "        <Time Value=\"" + format_double(snapshot_times[i]) + "\"/>\n";
+      x += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n +
+           "\" NodesPerElement=\"1\"/>\n";
+      x += "        <Geometry GeometryType=\"XYZ\">\n";
+      x += slab("/snapshots/position", "          ");
+      x += "        </Geometry>\n";
+      node_attribute("radius", "Scalar", constant("/grains/radius", "Float", "8"));
+      node_attribute("material", "Scalar", constant("/grains/material", "UInt", "2"));
+      node_attribute("id", "Scalar", constant("/grains/id", "Int", "8"));
+      node_attribute("velocity", "Vector", slab("/snapshots/velocity", "          "));
+      node_attribute("spin", "Vector", slab("/snapshots/spin", "          "));
+      x += "      </Grid>\n";
+    }
+    x += "    </Grid>\n";
+    x += "  </Domain>\n";
+    x += "</Xdmf>\n";
+    return x;
+  }
+
+  // Replaces STEM.xdmf through a temporary file and rename, so a reader never sees half of it.
+  // Not fsynced: the XDMF file can be regenerated from the HDF5 file, and syncing every snapshot
+  // would cost more than it protects.
+  void write_xdmf() const {
+    const std::string text = xdmf_text();
+    const std::filesystem::path tmp = xdmf_path.string() + ".tmp";
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (f == nullptr) throw std::runtime_error(tmp.string() + ": cannot open for writing");
+    const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    if (std::fclose(f) != 0 || !written)
+      throw std::runtime_error(tmp.string() + ": write failed");
+    std::error_code ec;
+    std::filesystem::rename(tmp, xdmf_path, ec);
+    if (ec) throw std::runtime_error(xdmf_path.string() + ": rename failed: " + ec.message());
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+
+RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
+                     const std::string& resolved_scenario_toml,
+                     const std::vector<std::string>& material_names, const Particles& grains,
+                     std::vector<TimeSeriesColumn> columns)
+    : impl_(std::make_unique<Impl>()) {
+  // ':' separates file and dataset in the XDMF file's HDF references.
+  if (stem.empty() || stem.find_first_of("/:") != std::string::npos)
+    throw std::invalid_argument("RunOutput: output stem '" + stem +
+                                "' must be non-empty and hold no '/' or ':'");
+  const std::size_t n = grains.size();
+  if (grains.position.size() != n || grains.velocity.size() != n || grains.spin.size() != n ||
+      grains.material.size() != n || grains.id.size() != n)
+    throw std::invalid_argument("RunOutput: the grains' arrays differ in length");
+  validate_columns(columns);
+
+  Impl& o = *impl_;
+  QuietHdf5Errors quiet;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir.string() + ": cannot create directory: " + ec.message());
+  o.h5_name = stem + ".h5";
+  o.h5_path = dir / o.h5_name;
+  o.xdmf_path = dir / (stem + ".xdmf");
+  o.csv_path = dir / (stem + "_timeseries.csv");
+  o.columns = std::move(columns);
+  o.n_grains = n;
+  for (const auto& c : o.columns) o.row_width += std::size_t(c.width);
+  o.pending_values.resize(o.columns.size());
+
+  // SWMR needs the latest file format (HDF5 >= 1.10 to read the file).
+  Hid fapl = o.checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create property list");
+  o.check(H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST), "set format");
+  o.file = o.checked(H5Fcreate(o.h5_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose,
+                     "create file");
+  o.write_string_attribute(o.file, "regolith_version", REGOLITH_VERSION);
+  o.write_string_attribute(o.file, "units_note", kUnitsNote);
+  o.write_scalar_attribute<int>(o.file, "regolith_output_version", H5T_STD_I32LE, H5T_NATIVE_INT,
+                                1);
+
+  {  // the resolved scenario, as one string
+    Hid type = string_type(resolved_scenario_toml.size());
+    Hid space = o.checked(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace");
+    Hid dset = o.checked(
+        H5Dcreate2(o.file, "scenario", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+        H5Dclose, "create dataset /scenario");
+    const std::string text =
+        resolved_scenario_toml.empty() ? std::string(1, '\0') : resolved_scenario_toml;
+    o.check(H5Dwrite(dset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.data()), "write /scenario");
+    o.describe(dset, "", "resolved scenario (TOML) the run was started with");
+  }
+
+  {  // material names, indexed by /grains/material
+    std::size_t longest = 1;
+    for (const auto& m : material_names) longest = std::max(longest, m.size());
+    std::string buf(material_names.size() * longest, '\0');
+    for (std::size_t i = 0; i < material_names.size(); ++i)
+      buf.replace(i * longest, material_names[i].size(), material_names[i]);
+    Hid type = string_type(longest);
+    const hsize_t dims[1] = {material_names.size()};
+    o.write_fixed(o.file, "materials", type, type, 1, dims, buf.data(), "",
+                  "material names; /grains/material indexes this list");
+  }
+
+  {  // constant per-grain fields
+    Hid g = o.checked(H5Gcreate2(o.file, "grains", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      H5Gclose, "create group /grains");
+    const hsize_t dims[1] = {n};
+    o.write_fixed(g, "id", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, dims, grains.id.data(), "1",
+                  "user-visible grain id, by slot");
+    o.write_fixed(g, "radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, dims, grains.radius.data(),
+                  "m", "grain radius, by slot");
+    o.write_fixed(g, "material", H5T_STD_U16LE, H5T_NATIVE_UINT16, 1, dims,
+                  grains.material.data(), "1", "index into /materials, by slot");
+  }
+
+  {  // snapshots: one chunk per snapshot, so writing a snapshot touches one chunk per dataset
+    Hid g = o.checked(H5Gcreate2(o.file, "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      H5Gclose, "create group /snapshots");
+    const hsize_t tail[2] = {n, 3};
+    o.snap_time = o.create_extensible(g, "time", H5T_IEEE_F64LE, 1, nullptr, 64, 0, H5P_DEFAULT,
+                                      "s", "simulated time of each snapshot");
+    o.snap_step = o.create_extensible(g, "step", H5T_STD_I64LE, 1, nullptr, 64, 0, H5P_DEFAULT,
+                                      "1", "step number of each snapshot");
+    o.snap_position =
+        o.create_extensible(g, "position", H5T_IEEE_F64LE, 3, tail, 1, kSnapshotGzipLevel,
+                            H5P_DEFAULT, "m", "grain centre, (snapshot, slot, xyz)");
+    o.snap_velocity =
+        o.create_extensible(g, "velocity", H5T_IEEE_F64LE, 3, tail, 1, kSnapshotGzipLevel,
+                            H5P_DEFAULT, "m/s", "grain velocity, (snapshot, slot, xyz)");
+    o.snap_spin =
+        o.create_extensible(g, "spin", H5T_IEEE_F64LE, 3, tail, 1, kSnapshotGzipLevel,
+                            H5P_DEFAULT, "rad/s", "grain angular velocity, (snapshot, slot, xyz)");
+  }
+
+  {  // time series: "a/b" column names become group a, dataset b
+    Hid g = o.checked(H5Gcreate2(o.file, "timeseries", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      H5Gclose, "create group /timeseries");
+    Hid lcpl = o.checked(H5Pcreate(H5P_LINK_CREATE), H5Pclose, "create property list");
+    o.check(H5Pset_create_intermediate_group(lcpl, 1), "set link creation");
+    o.ts_time = o.create_extensible(g, "time", H5T_IEEE_F64LE, 1, nullptr, kRowsPerChunk, 0,
+                                    H5P_DEFAULT, "s", "simulated time of each row");
+    o.ts_step = o.create_extensible(g, "step", H5T_STD_I64LE, 1, nullptr, kRowsPerChunk, 0,
+                                    H5P_DEFAULT, "1", "step number of each row");
+    const hsize_t tail[1] = {3};
+    for (const auto& c : o.columns)
+      o.ts_columns.push_back(o.create_extensible(g, c.name, H5T_IEEE_F64LE, c.width == 1 ? 1 : 2,
+                                                 tail, kRowsPerChunk, 0, lcpl, c.unit,
+                                                 c.description));
+  }
+
+  // Every object exists now; from here on the file only grows, and readers may open it.
+  o.check(H5Fstart_swmr_write(o.file), "start SWMR writing");
+
+  o.csv = std::fopen(o.csv_path.c_str(), "wb");
+  if (o.csv == nullptr) throw std::runtime_error(o.csv_path.string() + ": cannot open for writing");
+  std::string header = "time [s],step";
+  for (const auto& c : o.columns) {
+    if (c.width == 1) {
+      header += "," + csv_field(c.name + " [" + c.unit + "]");
+    } else {
+      for (const char* axis : {"_x", "_y", "_z"})
+        header += "," + csv_field(c.name + axis + " [" + c.unit + "]");
+    }
+  }
+  o.csv_pending = header + "\n";
+  o.write_csv_pending();
+  o.write_xdmf();
+}
+
+RunOutput::~RunOutput() {
+  if (!impl_) return;
+  try {
+    QuietHdf5Errors quiet;
+    impl_->flush_all();
+  } catch (const std::exception& e) {
+    // A destructor cannot throw; call flush() before destruction to see this as an exception.
+    std::cerr << "regolith: closing run output: " << e.what() << "\n";
+  }
+  // Datasets close before the file (member order is not relied on).
+  Impl& o = *impl_;
+  o.snap_time.reset();
+  o.snap_step.reset();
+  o.snap_position.reset();
+  o.snap_velocity.reset();
+  o.snap_spin.reset();
+  o.ts_time.reset();
+  o.ts_step.reset();
+  o.ts_columns.clear();
+  QuietHdf5Errors quiet;
+  const hid_t file = o.file.release();
+  if (file >= 0 && H5Fclose(file) < 0)
+    std::cerr << "regolith: closing " << o.h5_path.string() << ": " << hdf5_error_text() << "\n";
+}
+
+void RunOutput::write_snapshot(double time_s, std::int64_t step, const Particles& grains) {
+  Impl& o = *impl_;
+  if (grains.position.size() != o.n_grains || grains.velocity.size() != o.n_grains ||
+      grains.spin.size() != o.n_grains)
+    throw std::invalid_argument("RunOutput::write_snapshot: " + std::to_string(grains.size()) +
+                                " grains, the run file holds " + std::to_string(o.n_grains));
+  QuietHdf5Errors quiet;
+  const hsize_t s = o.snapshot_times.size();
+  o.append(o.snap_position, 3, s, 1, H5T_NATIVE_DOUBLE, grains.position.data(),
+           "/snapshots/position");
+  o.append(o.snap_velocity, 3, s, 1, H5T_NATIVE_DOUBLE, grains.velocity.data(),
+           "/snapshots/velocity");
+  o.append(o.snap_spin, 3, s, 1, H5T_NATIVE_DOUBLE, grains.spin.data(), "/snapshots/spin");
+  o.append(o.snap_step, 1, s, 1, H5T_NATIVE_INT64, &step, "/snapshots/step");
+  // time last: a SWMR reader sizing the snapshots by /snapshots/time finds the arrays complete
+  o.append(o.snap_time, 1, s, 1, H5T_NATIVE_DOUBLE, &time_s, "/snapshots/time");
+  o.snapshot_times.push_back(time_s);
+  o.flush_all();
+  o.write_xdmf();  // only now is the snapshot in the file
+}
+
+void RunOutput::append_row(double time_s, std::int64_t step, const std::vector<double>& values) {
+  Impl& o = *impl_;
+  if (values.size() != o.row_width)
+    throw std::invalid_argument("RunOutput::append_row: " + std::to_string(values.size()) +
+                                " values, the columns need " + std::to_string(o.row_width));
+  o.pending_time.push_back(time_s);
+  o.pending_step.push_back(step);
+  std::string line = format_double(time_s) + "," + std::to_string(step);
+  std::size_t k = 0;
+  for (std::size_t c = 0; c < o.columns.size(); ++c)
+    for (int j = 0; j < o.columns[c].width; ++j, ++k) {
+      o.pending_values[c].push_back(values[k]);
+      line += ",";
+      line += format_double(values[k]);
+    }
+  o.csv_pending += line;
+  o.csv_pending += '\n';
+  if (o.pending_time.size() >= kRowBatch) {
+    QuietHdf5Errors quiet;
+    o.write_pending_rows();
+  }
+  if (o.csv_pending.size() >= kCsvBatchBytes) o.write_csv_pending();
+}
+
+void RunOutput::flush() {
+  QuietHdf5Errors quiet;
+  impl_->flush_all();
+}
+
+std::filesystem::path RunOutput::h5_path() const { return impl_->h5_path; }
+std::filesystem::path RunOutput::xdmf_path() const { return impl_->xdmf_path; }
+std::filesystem::path RunOutput::csv_path() const { return impl_->csv_path; }
+
+}  // namespace regolith

@@ -1,0 +1,117 @@
+// Normal restitution and contact duration of the linear spring-dashpot against the analytic
+// solution: eps measured = eps_n, t_c = pi sqrt(mu/k) sqrt(1 + ln^2 eps / pi^2)
+// (Schwartz et al. 2012, Eq. 6-7; thesis Sec. 1.3).
+#include <gtest/gtest.h>
+
+#include "../support/harness.hpp"
+
+namespace regolith {
+namespace {
+
+using testing::contact;
+using testing::material;
+using testing::settings;
+
+struct Collision {
+  double restitution;
+  double duration;  // s
+  double expected_duration;
+};
+
+// Head-on collision of two grains of radii r1, r2 (same density) at relative speed v, no gravity.
+Collision grain_grain(double eps, double r1, double r2, double v) {
+  const double k = 1e4;
+  Particles p;
+  p.add(0, Vec3(-r1 - 1e-4, 0, 0), Vec3(0.5 * v, 0, 0), Vec3::Zero(), r1, 2500, 0);
+  p.add(1, Vec3(r2 + 1e-4, 0, 0), Vec3(-0.5 * v, 0, 0), Vec3::Zero(), r2, 2500, 0);
+  const double mu = p.mass[0] * p.mass[1] / (p.mass[0] + p.mass[1]);
+  const double tc = contact_duration(k, mu, eps);
+  Simulation sim(p, {}, {material(eps, 1.0, 0.0)}, contact(k), {}, settings(tc / 2000));
+  sim.initialize();
+  const double v_in = testing::separation_speed(sim.grains, 0, 1);
+  int contact_steps = 0;
+  for (int s = 0; s < 20000; ++s) {
+    sim.step();
+    if (sim.diagnostics().contacts > 0) ++contact_steps;
+    else if (contact_steps > 0) break;
+  }
+  return {-testing::separation_speed(sim.grains, 0, 1) / v_in,
+          contact_steps * sim.settings().dt, tc};
+}
+
+Collision grain_wall(double eps, double r, double v) {
+  const double k = 1e4;
+  Particles p;
+  p.add(0, Vec3(0, 0, r + 1e-4), Vec3(0, 0, -v), Vec3::Zero(), r, 2500, 0);
+  const double tc = contact_duration(k, p.mass[0], eps);  // wall of infinite mass: mu = m
+  Simulation sim(p, {testing::floor_plane()}, {material(eps, 1.0, 0.0)}, contact(k), {},
+                 settings(tc / 2000));
+  sim.initialize();
+  int contact_steps = 0;
+  for (int s = 0; s < 20000; ++s) {
+    sim.step();
+    if (sim.diagnostics().wall_contacts > 0) ++contact_steps;
+    else if (contact_steps > 0) break;
+  }
+  return {sim.grains.velocity[0].z() / v, contact_steps * sim.settings().dt, tc};
+}
+
+class Restitution : public ::testing::TestWithParam<double> {};
+
+TEST_P(Restitution, EqualGrains) {
+  const double eps = GetParam();
+  const Collision c = grain_grain(eps, 1e-3, 1e-3, 0.5);
+  EXPECT_NEAR(c.restitution, eps, 0.01 * eps);
+  EXPECT_NEAR(c.duration, c.expected_duration, 0.01 * c.expected_duration);
+}
+
+TEST_P(Restitution, UnequalGrains) {
+  const double eps = GetParam();
+  const Collision c = grain_grain(eps, 1e-3, 2.5e-3, 0.5);  // mass ratio 15.6
+  EXPECT_NEAR(c.restitution, eps, 0.01 * eps);
+  EXPECT_NEAR(c.duration, c.expected_duration, 0.01 * c.expected_duration);
+}
+
+TEST_P(Restitution, GrainWall) {
+  const double eps = GetParam();
+  const Collision c = grain_wall(eps, 1e-3, 0.5);
+  EXPECT_NEAR(c.restitution, eps, 0.01 * eps);
+  EXPECT_NEAR(c.duration, c.expected_duration, 0.01 * c.expected_duration);
+}
+
+INSTANTIATE_TEST_SUITE_P(Eps, Restitution, ::testing::Values(0.1, 0.5, 0.9));
+
+// eps = 1 and no friction: a grain bouncing on a plane under gravity keeps its energy.
+TEST(Restitution, ElasticBouncesConserveEnergy) {
+  // soft spring and a small drop so that 20 bounces take few steps; overlap peaks at 4% of r
+  const double k = 10, r = 1e-3, g = 9.81;
+  Particles p;
+  p.add(0, Vec3(0, 0, r + 1e-4), Vec3::Zero(), Vec3::Zero(), r, 2500, 0);
+  const double tc = contact_duration(k, p.mass[0], 1.0);
+  // Leapfrog is symplectic, but the force law has a kink where the contact starts and ends
+  // mid-step; the energy error of one bounce falls faster than dt^2 (measured: 7e-6 at 200
+  // steps per contact, 1.1e-6 at 400). 1000 steps per contact resolves the kink to < 1e-6.
+  const int steps_per_contact = 1000;
+  Simulation sim(p, {testing::floor_plane()}, {material(1.0, 1.0, 0.0)},
+                 contact(k, TangentialModel::kNone), {},
+                 settings(tc / steps_per_contact, Vec3(0, 0, -g)));
+  sim.initialize();
+  auto energy = [&] {
+    return sim.kinetic_energy() + sim.grains.mass[0] * g * sim.grains.position[0].z();
+  };
+  const double e0 = energy();
+  int bounces = 0;
+  bool in_contact = false;
+  double worst = 0;
+  while (bounces < 20) {
+    sim.step();
+    const bool now = sim.diagnostics().wall_contacts > 0;
+    if (in_contact && !now) ++bounces;
+    in_contact = now;
+    if (!now) worst = std::max(worst, std::abs(energy() - e0) / e0);
+  }
+  EXPECT_LT(worst, 1e-6) << "after " << bounces << " bounces";
+}
+
+}  // namespace
+}  // namespace regolith

@@ -1,0 +1,61 @@
+// Small builders shared by the physics tests: one material, a few grains, a few walls.
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include "granular/contact_law.hpp"
+#include "granular/material.hpp"
+#include "sim/simulation.hpp"
+#include "walls/wall.hpp"
+
+namespace regolith::testing {
+
+inline Material material(double eps_n, double eps_t, double mu_s, double mu_r = 0,
+                         double density = 2500) {
+  Material m;
+  m.name = "test";
+  m.density = density;
+  m.restitution_normal = eps_n;
+  m.restitution_tangential = eps_t;
+  m.friction_static = mu_s;
+  m.friction_rolling = mu_r;
+  return m;
+}
+
+inline ContactSettings contact(double k_n, TangentialModel tm = TangentialModel::kLinearHistory,
+                               RollingModel rm = RollingModel::kNone,
+                               TwistingModel wm = TwistingModel::kNone) {
+  ContactSettings c;
+  c.k_n = k_n;
+  c.models.tangential = tm;
+  c.models.rolling = rm;
+  c.models.twisting = wm;
+  return c;
+}
+
+inline Wall floor_plane(double z = 0.0) {
+  Wall w;
+  w.name = "floor";
+  w.shape = WallShape::kPlane;
+  w.origin0 = Vec3(0, 0, z);
+  return w;
+}
+
+inline SimulationSettings settings(double dt, Vec3 gravity = Vec3::Zero(), double skin = 1e-3,
+                                   int threads = 1) {
+  SimulationSettings s;
+  s.dt = dt;
+  s.gravity = gravity;
+  s.skin = skin;
+  s.threads = threads;
+  return s;
+}
+
+// Relative velocity of two grains along the line of centres (positive = separating).
+inline double separation_speed(const Particles& p, int i, int j) {
+  const Vec3 n = (p.position[j] - p.position[i]).normalized();
+  return (p.velocity[j] - p.velocity[i]).dot(n);
+}
+
+}  // namespace regolith::testing
