@@ -84,13 +84,15 @@ class QuietHdf5Errors {
   void* data_ = nullptr;
 };
 
-// The descriptions on HDF5's error stack, innermost (most specific) first.
+// The two innermost (most specific) descriptions on HDF5's error stack; the outer ones only
+// repeat that the API call failed.
 std::string hdf5_error_text() {
   std::string text;
   H5Ewalk2(
       H5E_DEFAULT, H5E_WALK_UPWARD,
-      [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+      [](unsigned n, const H5E_error2_t* e, void* out) -> herr_t {
         auto& s = *static_cast<std::string*>(out);
+        if (n >= 2) return 1;  // stop the walk
         if (e->desc != nullptr && e->desc[0] != '\0') {
           if (!s.empty()) s += "; ";
           s += e->desc;
@@ -98,6 +100,7 @@ std::string hdf5_error_text() {
         return 0;
       },
       &text);
+  std::replace(text.begin(), text.end(), '\n', ' ');
   return text.empty() ? std::string("no HDF5 error details") : text;
 }
 
@@ -150,8 +153,8 @@ class Writer {
   }
 
   Hid group(hid_t loc, const std::string& name) const {
-    return checked(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                   H5Gclose, "create group " + name);
+    return checked(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                   "create group " + name);
   }
 
   void string_attribute(hid_t obj, const char* name, const std::string& value) const {
@@ -167,8 +170,8 @@ class Writer {
   void scalar_attribute(hid_t obj, const char* name, hid_t file_type, hid_t mem_type,
                         T value) const {
     Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace");
-    Hid attr = checked(H5Acreate2(obj, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT),
-                       H5Aclose, std::string("create attribute ") + name);
+    Hid attr = checked(H5Acreate2(obj, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                       std::string("create attribute ") + name);
     check(H5Awrite(attr, mem_type, &value), std::string("write attribute ") + name);
   }
 
@@ -186,9 +189,9 @@ class Writer {
       check(H5Pset_chunk(dcpl, rank, chunk), "set chunk size of " + name);
       check(H5Pset_fletcher32(dcpl), "set checksum of " + name);
     }
-    Hid dset = checked(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, dcpl,
-                                  H5P_DEFAULT),
-                       H5Dclose, "create dataset " + name);
+    Hid dset =
+        checked(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
+                H5Dclose, "create dataset " + name);
     if (rows > 0)
       check(H5Dwrite(dset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
     string_attribute(dset, "unit", unit);
@@ -230,9 +233,9 @@ class Writer {
     {
       Hid type = string_type(s.scenario_toml.size());
       Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace");
-      Hid dset = checked(
-          H5Dcreate2(file, "scenario", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-          H5Dclose, "create dataset scenario");
+      Hid dset =
+          checked(H5Dcreate2(file, "scenario", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                  H5Dclose, "create dataset scenario");
       const std::string text = s.scenario_toml.empty() ? std::string(1, '\0') : s.scenario_toml;
       check(H5Dwrite(dset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.data()), "write scenario");
       string_attribute(dset, "unit", "");
@@ -298,8 +301,7 @@ class Writer {
 // fsync of a file or directory opened read-only: Linux syncs the inode's data either way.
 void fsync_path(const std::filesystem::path& p, bool directory) {
   const int fd = ::open(p.c_str(), O_RDONLY | (directory ? O_DIRECTORY : 0) | O_CLOEXEC);
-  if (fd < 0)
-    throw std::runtime_error(p.string() + ": open for fsync: " + std::strerror(errno));
+  if (fd < 0) throw std::runtime_error(p.string() + ": open for fsync: " + std::strerror(errno));
   const int rc = ::fsync(fd);
   const int err = errno;
   ::close(fd);
@@ -389,8 +391,7 @@ class Reader {
     array(loc, name, where, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 3, v, nullptr);
     return v;
   }
-  std::vector<double> doubles(hid_t loc, const std::string& name,
-                              const std::string& where) const {
+  std::vector<double> doubles(hid_t loc, const std::string& name, const std::string& where) const {
     std::vector<double> v;
     array(loc, name, where, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 0, v, nullptr);
     return v;
@@ -513,9 +514,8 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointState& 
   const Particles& p = state.particles;
   const std::size_t n = p.size();
   if (p.position.size() != n || p.velocity.size() != n || p.spin.size() != n ||
-      p.force.size() != n || p.torque.size() != n || p.mass.size() != n ||
-      p.inv_mass.size() != n || p.inv_inertia.size() != n || p.material.size() != n ||
-      p.id.size() != n)
+      p.force.size() != n || p.torque.size() != n || p.mass.size() != n || p.inv_mass.size() != n ||
+      p.inv_inertia.size() != n || p.material.size() != n || p.id.size() != n)
     throw std::invalid_argument("write_checkpoint: the particle arrays differ in length");
   if (state.partner.size() != state.history.size())
     throw std::invalid_argument("write_checkpoint: partner and history differ in length");

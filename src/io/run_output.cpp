@@ -100,13 +100,15 @@ class QuietHdf5Errors {
   void* data_ = nullptr;
 };
 
-// The descriptions on HDF5's error stack, innermost (most specific) first.
+// The two innermost (most specific) descriptions on HDF5's error stack; the outer ones only
+// repeat that the API call failed.
 std::string hdf5_error_text() {
   std::string text;
   H5Ewalk2(
       H5E_DEFAULT, H5E_WALK_UPWARD,
-      [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+      [](unsigned n, const H5E_error2_t* e, void* out) -> herr_t {
         auto& s = *static_cast<std::string*>(out);
+        if (n >= 2) return 1;  // stop the walk
         if (e->desc != nullptr && e->desc[0] != '\0') {
           if (!s.empty()) s += "; ";
           s += e->desc;
@@ -114,6 +116,7 @@ std::string hdf5_error_text() {
         return 0;
       },
       &text);
+  std::replace(text.begin(), text.end(), '\n', ' ');
   return text.empty() ? std::string("no HDF5 error details") : text;
 }
 
@@ -149,11 +152,20 @@ std::string xml_escape(std::string_view s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -245,8 +257,8 @@ struct RunOutput::Impl {
   void write_scalar_attribute(hid_t obj, const char* name, hid_t file_type, hid_t mem_type,
                               T value) const {
     Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace");
-    Hid attr = checked(H5Acreate2(obj, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT),
-                       H5Aclose, std::string("create attribute ") + name);
+    Hid attr = checked(H5Acreate2(obj, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                       std::string("create attribute ") + name);
     check(H5Awrite(attr, mem_type, &value), std::string("write attribute ") + name);
   }
 
@@ -260,9 +272,9 @@ struct RunOutput::Impl {
                    const hsize_t* dims, const void* data, const std::string& unit,
                    const std::string& description) const {
     Hid space = checked(H5Screate_simple(rank, dims, nullptr), H5Sclose, "create dataspace");
-    Hid dset = checked(H5Dcreate2(loc, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT,
-                                  H5P_DEFAULT),
-                       H5Dclose, std::string("create dataset ") + name);
+    Hid dset =
+        checked(H5Dcreate2(loc, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                H5Dclose, std::string("create dataset ") + name);
     hsize_t count = 1;
     for (int i = 0; i < rank; ++i) count *= dims[i];
     if (count > 0)
@@ -301,8 +313,7 @@ struct RunOutput::Impl {
   // (rows x tail, row-major) into the new part.
   void append(hid_t dset, int rank, hsize_t old_rows, hsize_t rows, hid_t mem_type,
               const void* data, const char* what) const {
-    hsize_t dims[3] = {old_rows + rows, 0, 0}, start[3] = {old_rows, 0, 0},
-            count[3] = {rows, 0, 0};
+    hsize_t dims[3] = {old_rows + rows, 0, 0}, start[3] = {old_rows, 0, 0}, count[3] = {rows, 0, 0};
     {
       Hid space = checked(H5Dget_space(dset), H5Sclose, std::string("get dataspace of ") + what);
       hsize_t cur[3];
@@ -342,8 +353,7 @@ struct RunOutput::Impl {
   void write_csv_pending() {
     if (!csv_pending.empty()) {
       const std::size_t n = std::fwrite(csv_pending.data(), 1, csv_pending.size(), csv);
-      if (n != csv_pending.size())
-        throw std::runtime_error(csv_path.string() + ": write failed");
+      if (n != csv_pending.size()) throw std::runtime_error(csv_path.string() + ": write failed");
       csv_pending.clear();
     }
     if (std::fflush(csv) != 0) throw std::runtime_error(csv_path.string() + ": write failed");
@@ -357,6 +367,8 @@ struct RunOutput::Impl {
 
   // The whole XDMF file for the snapshots written so far. Every grid names the current extent of
   // /snapshots/position, which grows with each snapshot, so all grids are regenerated each time.
+  // HyperSlab data items are Xdmf2 syntax: ParaView's "XDMF Reader" reads them, its Xdmf3
+  // readers (5.11) skip them and show no points (docs/output.md).
   std::string xdmf_text() const {
     const std::string n = std::to_string(n_grains);
     const std::string s = std::to_string(snapshot_times.size());
@@ -422,8 +434,7 @@ struct RunOutput::Impl {
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
     if (f == nullptr) throw std::runtime_error(tmp.string() + ": cannot open for writing");
     const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    if (std::fclose(f) != 0 || !written)
-      throw std::runtime_error(tmp.string() + ": write failed");
+    if (std::fclose(f) != 0 || !written) throw std::runtime_error(tmp.string() + ": write failed");
     std::error_code ec;
     std::filesystem::rename(tmp, xdmf_path, ec);
     if (ec) throw std::runtime_error(xdmf_path.string() + ": rename failed: " + ec.message());
@@ -496,15 +507,15 @@ RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
   }
 
   {  // constant per-grain fields
-    Hid g = o.checked(H5Gcreate2(o.file, "grains", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                      H5Gclose, "create group /grains");
+    Hid g = o.checked(H5Gcreate2(o.file, "grains", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                      "create group /grains");
     const hsize_t dims[1] = {n};
     o.write_fixed(g, "id", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, dims, grains.id.data(), "1",
                   "user-visible grain id, by slot");
     o.write_fixed(g, "radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, dims, grains.radius.data(),
                   "m", "grain radius, by slot");
-    o.write_fixed(g, "material", H5T_STD_U16LE, H5T_NATIVE_UINT16, 1, dims,
-                  grains.material.data(), "1", "index into /materials, by slot");
+    o.write_fixed(g, "material", H5T_STD_U16LE, H5T_NATIVE_UINT16, 1, dims, grains.material.data(),
+                  "1", "index into /materials, by slot");
   }
 
   {  // snapshots: one chunk per snapshot, so writing a snapshot touches one chunk per dataset
@@ -513,8 +524,8 @@ RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
     const hsize_t tail[2] = {n, 3};
     o.snap_time = o.create_extensible(g, "time", H5T_IEEE_F64LE, 1, nullptr, 64, 0, H5P_DEFAULT,
                                       "s", "simulated time of each snapshot");
-    o.snap_step = o.create_extensible(g, "step", H5T_STD_I64LE, 1, nullptr, 64, 0, H5P_DEFAULT,
-                                      "1", "step number of each snapshot");
+    o.snap_step = o.create_extensible(g, "step", H5T_STD_I64LE, 1, nullptr, 64, 0, H5P_DEFAULT, "1",
+                                      "step number of each snapshot");
     o.snap_position =
         o.create_extensible(g, "position", H5T_IEEE_F64LE, 3, tail, 1, kSnapshotGzipLevel,
                             H5P_DEFAULT, "m", "grain centre, (snapshot, slot, xyz)");
@@ -522,8 +533,8 @@ RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
         o.create_extensible(g, "velocity", H5T_IEEE_F64LE, 3, tail, 1, kSnapshotGzipLevel,
                             H5P_DEFAULT, "m/s", "grain velocity, (snapshot, slot, xyz)");
     o.snap_spin =
-        o.create_extensible(g, "spin", H5T_IEEE_F64LE, 3, tail, 1, kSnapshotGzipLevel,
-                            H5P_DEFAULT, "rad/s", "grain angular velocity, (snapshot, slot, xyz)");
+        o.create_extensible(g, "spin", H5T_IEEE_F64LE, 3, tail, 1, kSnapshotGzipLevel, H5P_DEFAULT,
+                            "rad/s", "grain angular velocity, (snapshot, slot, xyz)");
   }
 
   {  // time series: "a/b" column names become group a, dataset b
@@ -636,8 +647,14 @@ void RunOutput::flush() {
   impl_->flush_all();
 }
 
-std::filesystem::path RunOutput::h5_path() const { return impl_->h5_path; }
-std::filesystem::path RunOutput::xdmf_path() const { return impl_->xdmf_path; }
-std::filesystem::path RunOutput::csv_path() const { return impl_->csv_path; }
+std::filesystem::path RunOutput::h5_path() const {
+  return impl_->h5_path;
+}
+std::filesystem::path RunOutput::xdmf_path() const {
+  return impl_->xdmf_path;
+}
+std::filesystem::path RunOutput::csv_path() const {
+  return impl_->csv_path;
+}
 
 }  // namespace regolith

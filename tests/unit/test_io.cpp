@@ -264,7 +264,8 @@ TEST_F(IoTest, RunFileHoldsExactlyWhatWasWritten) {
   H5Ovisit(
       f, H5_INDEX_NAME, H5_ITER_NATIVE,
       [](hid_t obj, const char* name, const H5O_info_t* info, void* out) -> herr_t {
-        if (info->type == H5O_TYPE_DATASET && H5Aexists_by_name(obj, name, "unit", H5P_DEFAULT) <= 0)
+        if (info->type == H5O_TYPE_DATASET &&
+            H5Aexists_by_name(obj, name, "unit", H5P_DEFAULT) <= 0)
           static_cast<std::vector<std::string>*>(out)->push_back(name);
         return 0;
       },
@@ -326,12 +327,17 @@ TEST_F(IoTest, KilledRunLeavesReadableFiles) {
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
-    Particles p = some_grains();
-    Written w;
-    auto* out = new RunOutput(dir_, "run", kToml, {"basalt"}, p, kColumns);
-    write_run(*out, p, 2, w);
-    out->append_row(5.0, 5000, {1, 2, 3, 4, 5});  // never flushed
-    ::_exit(0);                                    // no destructors, like a crash
+    // Never return into GoogleTest here: that would run the rest of the suite in the child.
+    try {
+      Particles p = some_grains();
+      Written w;
+      auto* out = new RunOutput(dir_, "run", kToml, {"basalt"}, p, kColumns);
+      write_run(*out, p, 2, w);
+      out->append_row(5.0, 5000, {1, 2, 3, 4, 5});  // never flushed
+    } catch (...) {
+      ::_exit(1);
+    }
+    ::_exit(0);  // no destructors, like a crash
   }
   int status = 0;
   ASSERT_EQ(::waitpid(child, &status, 0), child);
@@ -343,8 +349,8 @@ TEST_F(IoTest, KilledRunLeavesReadableFiles) {
     for (auto& x : p.position) x += Vec3(0.1 * k, 0.0, -0.01);
     w.position.push_back(p.position);
   }
-  const hid_t f = H5Fopen((dir_ / "run.h5").c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ,
-                          H5P_DEFAULT);
+  const hid_t f =
+      H5Fopen((dir_ / "run.h5").c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
   ASSERT_GE(f, 0);
   EXPECT_EQ(dims_of(f, "/snapshots/position"), (std::vector<hsize_t>{2, 4, 3}));
   EXPECT_EQ(read_all<double>(f, "/snapshots/position", H5T_NATIVE_DOUBLE), flatten(w.position));
@@ -438,7 +444,8 @@ CheckpointState some_state() {
 
 template <class T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+  if (a.size() != b.size()) return false;
+  return a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
 bool same_bits(const std::vector<ContactHistory>& a, const std::vector<ContactHistory>& b) {
@@ -538,6 +545,11 @@ TEST_F(IoTest, ForeignAndMissingFilesAreRefused) {
   EXPECT_NE(msg.find(noise.string()), std::string::npos) << msg;
   EXPECT_NE(msg.find("not an HDF5 file"), std::string::npos) << msg;
 
+  const fs::path empty = dir_ / "empty.h5";
+  std::ofstream(empty).close();
+  msg = checkpoint_error(empty);
+  EXPECT_NE(msg.find(empty.string()), std::string::npos) << msg;
+
   msg = checkpoint_error(dir_ / "missing.h5");
   EXPECT_NE(msg.find("missing.h5"), std::string::npos) << msg;
   EXPECT_NE(msg.find("does not exist"), std::string::npos) << msg;
@@ -570,8 +582,8 @@ TEST_F(IoTest, CorruptedCheckpointDataIsRefused) {
   std::string bytes = slurp(path);
   ASSERT_LT(offset + 8, bytes.size());
   bytes[offset + 3] ^= 0x10;
-  std::ofstream(path, std::ios::binary | std::ios::trunc).write(bytes.data(),
-                                                                std::streamsize(bytes.size()));
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), std::streamsize(bytes.size()));
   const std::string msg = checkpoint_error(path);
   EXPECT_NE(msg.find("/particles/radius"), std::string::npos) << msg;
 }

@@ -1,0 +1,45 @@
+// Beds of grains: size distributions and non-overlapping placement in a container region.
+// Settling under gravity is done by the runner (app/run.cpp) with the scenario's walls.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "core/types.hpp"
+#include "granular/particles.hpp"
+
+namespace regolith {
+
+struct SizeDistribution {
+  enum class Kind { kMono, kUniform, kNormal, kPowerLaw } kind = Kind::kMono;
+  double radius = 0;         // m (mono)
+  double mean = 0;           // m (normal)
+  double sigma = 0;          // m (normal)
+  double cutoff_sigmas = 1;  // normal: radii outside mean +- cutoff*sigma are redrawn (thesis 2.3.3)
+  double r_min = 0, r_max = 0;  // m (uniform, power_law)
+  double index = -2.5;       // power law: dN/dR ~ R^index between r_min and r_max (thesis 3.5.1)
+  double smallest() const;
+  double largest() const;
+};
+
+struct BedRegion {
+  enum class Kind { kBox, kCylinder } kind = Kind::kBox;
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  // m, box corners (hi.z is where filling may stop)
+  Vec3 base_center = Vec3::Zero();            // m, cylinder: centre of the bottom
+  double radius = 0;                          // m, cylinder
+  double height = 0;                          // m, cylinder: height available for filling
+};
+
+// Draws `count` radii (m).
+std::vector<double> draw_radii(const SizeDistribution& d, std::size_t count, std::mt19937_64& rng);
+
+// Places grains of the given radii, largest first, on a jittered cubic lattice filling the
+// region from the bottom up, so that no two overlap. Spacing is the largest diameter times
+// (1 + gap). Throws InputError if the region cannot hold them (names `region_key`).
+void place_grains(const std::vector<double>& radii, const BedRegion& region, double gap,
+                  double density, std::uint16_t material, std::int64_t first_id,
+                  std::mt19937_64& rng, Particles& out, const std::string& file,
+                  const std::string& region_key);
+
+}  // namespace regolith

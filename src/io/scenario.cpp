@@ -1,0 +1,450 @@
+#include "io/scenario.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/toml_reader.hpp"
+
+namespace regolith {
+
+namespace {
+
+toml::table parse_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), "", "", "cannot open the file");
+  try {
+    return toml::parse(in, path.string());
+  } catch (const toml::parse_error& e) {
+    std::ostringstream m;
+    m << "line " << e.source().begin.line << ", column " << e.source().begin.column << ": "
+      << e.description();
+    throw InputError(path.string(), "", "", "malformed TOML: " + m.str());
+  }
+}
+
+void read_material_fields(TableReader& t, Material& m) {
+  m.density = t.number("density", m.density);
+  m.restitution_normal = t.number("restitution_normal", m.restitution_normal);
+  m.restitution_tangential = t.number("restitution_tangential", m.restitution_tangential);
+  m.friction_static = t.number("friction_static", m.friction_static);
+  m.friction_rolling = t.number("friction_rolling", m.friction_rolling);
+  m.friction_twisting = t.number("friction_twisting", m.friction_twisting);
+  m.restitution_rolling = t.number("restitution_rolling", m.restitution_rolling);
+  m.restitution_twisting = t.number("restitution_twisting", m.restitution_twisting);
+  auto eps = [&](const char* k, double v) { t.require(v > 0 && v <= 1, k, "must lie in (0, 1]"); };
+  t.require(m.density > 0, "density", "must be > 0 (kg/m^3)");
+  eps("restitution_normal", m.restitution_normal);
+  eps("restitution_tangential", m.restitution_tangential);
+  eps("restitution_rolling", m.restitution_rolling);
+  eps("restitution_twisting", m.restitution_twisting);
+  t.require(m.friction_static >= 0, "friction_static", "must be >= 0");
+  t.require(m.friction_rolling >= 0, "friction_rolling", "must be >= 0");
+  t.require(m.friction_twisting >= 0, "friction_twisting", "must be >= 0");
+}
+
+Material read_material(TableReader t, const std::string& name,
+                       const std::filesystem::path& scenario_dir) {
+  Material m;
+  m.name = name;
+  if (t.has("preset")) {
+    const std::string preset = t.string("preset");
+    const auto file = find_asset(std::filesystem::path("materials") / (preset + ".toml"), scenario_dir);
+    if (file.empty())
+      throw InputError(t.file(), t.full("preset"), preset,
+                       "no such preset in assets/materials (glass_beads, moderate, gravel, "
+                       "dry_sand, aluminium, steel, nylon, ...)");
+    const toml::table pt = parse_file(file);
+    TableReader pr(pt, "", file.string());
+    pr.string("description", "");
+    read_material_fields(pr, m);
+    pr.finish();
+  }
+  read_material_fields(t, m);
+  t.finish();
+  return m;
+}
+
+std::uint16_t material_ref(TableReader& t, const std::string& key, const Scenario& s) {
+  const std::string name = t.string(key);
+  auto it = s.material_index.find(name);
+  if (it == s.material_index.end()) {
+    std::string known;
+    for (const auto& [k, v] : s.material_index) known += (known.empty() ? "" : ", ") + k;
+    throw InputError(t.file(), t.full(key), "\"" + name + "\"",
+                     "unknown material (defined: " + known + ")");
+  }
+  return it->second;
+}
+
+Vec3 unit(TableReader& t, const std::string& key, const Vec3& fallback) {
+  const Vec3 v = t.vec3(key, fallback);
+  t.require(v.norm() > 0, key, "must be a non-zero vector");
+  return v.normalized();
+}
+
+// Orthonormal frame with e3 = axis; e1 along `hint` projected, or any perpendicular.
+Mat3 frame_from_axis(const Vec3& axis, const Vec3& hint) {
+  Vec3 e1 = hint - hint.dot(axis) * axis;
+  if (e1.norm() < 1e-9) {
+    e1 = std::abs(axis.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+    e1 -= e1.dot(axis) * axis;
+  }
+  e1.normalize();
+  Mat3 f;
+  f.col(0) = e1;
+  f.col(1) = axis.cross(e1);
+  f.col(2) = axis;
+  return f;
+}
+
+WallSide read_side(TableReader& t) {
+  const std::string s = t.string("side", "both");
+  if (s == "both") return WallSide::kBoth;
+  if (s == "inner") return WallSide::kInner;
+  if (s == "outer") return WallSide::kOuter;
+  t.require(false, "side", "must be \"both\", \"inner\" or \"outer\"");
+  return WallSide::kBoth;
+}
+
+WallMotion read_motion(TableReader t) {
+  WallMotion m;
+  const std::string type = t.string("type", "fixed");
+  if (type == "fixed") {
+    m.kind = MotionKind::kFixed;
+  } else if (type == "constant_velocity") {
+    m.kind = MotionKind::kConstantVelocity;
+    m.velocity = t.vec3("velocity");
+  } else if (type == "oscillation") {
+    m.kind = MotionKind::kOscillation;
+    m.direction = unit(t, "direction", Vec3::UnitZ());
+    m.amplitude = t.number("amplitude");
+    t.require(m.amplitude >= 0, "amplitude", "must be >= 0 (m)");
+    if (t.has("frequency")) {
+      const double f = t.number("frequency");
+      t.require(f > 0, "frequency", "must be > 0 (Hz)");
+      m.angular_frequency = 2 * kPi * f;
+    } else {
+      m.angular_frequency = t.number("angular_frequency");
+      t.require(m.angular_frequency > 0, "angular_frequency", "must be > 0 (rad/s)");
+    }
+    m.phase = t.number("phase", 0.0);
+  } else if (type == "rotation") {
+    m.kind = MotionKind::kRotation;
+    m.axis = unit(t, "axis", Vec3::UnitZ());
+    m.axis_point = t.vec3("axis_point", Vec3::Zero());
+    m.angular_velocity = t.number("angular_velocity");
+  } else {
+    t.require(false, "type",
+              "must be \"fixed\", \"constant_velocity\", \"oscillation\" or \"rotation\"");
+  }
+  t.finish();
+  return m;
+}
+
+Wall read_wall(TableReader t, const Scenario& s, std::size_t index) {
+  Wall w;
+  w.name = t.string("name", "wall" + std::to_string(index));
+  const std::string type = t.string("type");
+  w.material = material_ref(t, "material", s);
+  auto positive = [&](const char* k) {
+    const double v = t.number(k);
+    t.require(v > 0, k, "must be > 0 (m)");
+    return v;
+  };
+  if (type == "plane") {
+    w.shape = WallShape::kPlane;
+    w.origin0 = t.vec3("point");
+    w.frame0 = frame_from_axis(unit(t, "normal", Vec3::UnitZ()), Vec3::UnitX());
+  } else if (type == "rectangle") {
+    w.shape = WallShape::kRectangle;
+    w.origin0 = t.vec3("center");
+    w.frame0 = frame_from_axis(unit(t, "normal", Vec3::UnitZ()), t.vec3("u_axis", Vec3::UnitX()));
+    const std::vector<double> h = t.numbers("half_size");
+    t.require(h.size() == 2 && h[0] > 0 && h[1] > 0, "half_size", "must be [a, b] with a, b > 0 (m)");
+    w.half_length_1 = h[0];
+    w.half_length_2 = h[1];
+  } else if (type == "disk") {
+    w.shape = WallShape::kAxisymmetric;
+    w.origin0 = t.vec3("center");
+    w.frame0 = frame_from_axis(unit(t, "normal", Vec3::UnitZ()), Vec3::UnitX());
+    w.rho1 = positive("radius");
+    w.rho0 = t.number("inner_radius", 0.0);
+    t.require(w.rho0 >= 0 && w.rho0 < w.rho1, "inner_radius", "must lie in [0, radius)");
+  } else if (type == "cylinder" || type == "cone") {
+    w.shape = WallShape::kAxisymmetric;
+    w.origin0 = t.vec3("base_center");
+    w.frame0 = frame_from_axis(unit(t, "axis", Vec3::UnitZ()), Vec3::UnitX());
+    w.rho0 = positive("radius");
+    w.rho1 = type == "cone" ? t.number("radius_top") : t.number("radius_top", w.rho0);
+    t.require(w.rho1 >= 0, "radius_top", "must be >= 0 (m)");
+    w.z1 = positive("height");
+    w.side = read_side(t);
+  } else if (type == "shell") {
+    w.shape = WallShape::kSphereShell;
+    w.origin0 = t.vec3("center");
+    w.shell_radius = positive("radius");
+    w.side = read_side(t);
+  } else {
+    t.require(false, "type",
+              "must be one of \"plane\", \"rectangle\", \"disk\", \"cylinder\", \"cone\", \"shell\"");
+  }
+  if (t.has_table("motion")) w.motion = read_motion(t.table("motion"));
+  if (w.shape == WallShape::kPlane && w.motion.kind == MotionKind::kRotation)
+    t.require(false, "motion", "an infinite plane cannot rotate; use a rectangle");
+  t.finish();
+  return w;
+}
+
+SizeDistribution read_size(TableReader t) {
+  SizeDistribution d;
+  const std::string type = t.string("type");
+  auto radius = [&](const char* k) {
+    const double v = t.number(k);
+    t.require(v > 0, k, "must be > 0 (m)");
+    return v;
+  };
+  if (type == "mono") {
+    d.kind = SizeDistribution::Kind::kMono;
+    d.radius = radius("radius");
+  } else if (type == "uniform" || type == "power_law") {
+    d.kind = type == "uniform" ? SizeDistribution::Kind::kUniform : SizeDistribution::Kind::kPowerLaw;
+    d.r_min = radius("r_min");
+    d.r_max = radius("r_max");
+    t.require(d.r_max >= d.r_min, "r_max", "must be >= r_min");
+    if (type == "power_law") d.index = t.number("index", d.index);
+  } else if (type == "normal") {
+    d.kind = SizeDistribution::Kind::kNormal;
+    d.mean = radius("mean");
+    d.sigma = t.number("sigma");
+    t.require(d.sigma >= 0, "sigma", "must be >= 0 (m)");
+    d.cutoff_sigmas = t.number("cutoff_sigmas", 1.0);
+    t.require(d.cutoff_sigmas > 0, "cutoff_sigmas", "must be > 0");
+    t.require(d.mean - d.cutoff_sigmas * d.sigma > 0, "sigma",
+              "mean - cutoff_sigmas * sigma must stay > 0: radii would be negative");
+  } else {
+    t.require(false, "type", "must be \"mono\", \"uniform\", \"normal\" or \"power_law\"");
+  }
+  t.finish();
+  return d;
+}
+
+BedRegion read_region(TableReader t) {
+  BedRegion r;
+  const std::string type = t.string("type");
+  if (type == "box") {
+    r.kind = BedRegion::Kind::kBox;
+    r.lo = t.vec3("lo");
+    r.hi = t.vec3("hi");
+    t.require((r.hi - r.lo).minCoeff() > 0, "hi", "must exceed lo in x, y and z");
+  } else if (type == "cylinder") {
+    r.kind = BedRegion::Kind::kCylinder;
+    r.base_center = t.vec3("base_center");
+    r.radius = t.number("radius");
+    r.height = t.number("height");
+    t.require(r.radius > 0, "radius", "must be > 0 (m)");
+    t.require(r.height > 0, "height", "must be > 0 (m)");
+  } else {
+    t.require(false, "type", "must be \"box\" or \"cylinder\" (axis along z)");
+  }
+  t.finish();
+  return r;
+}
+
+}  // namespace
+
+std::filesystem::path find_asset(const std::filesystem::path& relative,
+                                 const std::filesystem::path& scenario_dir) {
+  namespace fs = std::filesystem;
+  const fs::path candidates[] = {scenario_dir / "assets" / relative,
+                                 scenario_dir / ".." / "assets" / relative,
+                                 fs::path(REGOLITH_SOURCE_DIR) / "assets" / relative};
+  for (const auto& c : candidates)
+    if (fs::exists(c)) return c;
+  return {};
+}
+
+Scenario load_scenario(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  Scenario s;
+  s.path = path;
+  const std::string file = path.string();
+  toml::table root = parse_file(path);
+  for (const auto& o : overrides) apply_override(root, o, file);
+  {
+    std::ostringstream text;
+    text << root;
+    s.resolved_toml = text.str();
+  }
+  const std::filesystem::path dir = path.parent_path();
+  TableReader top(root, "", file);
+
+  {
+    TableReader t = top.table("simulation");
+    s.name = t.string("name", path.stem().string());
+    s.duration = t.number("duration");
+    t.require(s.duration > 0, "duration", "must be > 0 (s)");
+    s.gravity = t.vec3("gravity", Vec3::Zero());
+    s.threads = static_cast<int>(t.integer("threads", 1));
+    t.require(s.threads >= 1, "threads", "must be >= 1");
+    s.max_overlap_ratio = t.number("max_overlap_ratio", s.max_overlap_ratio);
+    t.require(s.max_overlap_ratio > 0, "max_overlap_ratio", "must be > 0");
+    s.max_initial_overlap = t.number("max_initial_overlap", s.max_initial_overlap);
+    t.require(s.max_initial_overlap >= 0, "max_initial_overlap", "must be >= 0");
+    t.finish();
+  }
+
+  {
+    TableReader mats = top.table("materials");
+    for (const std::string& name : mats.keys()) {
+      s.material_index[name] = static_cast<std::uint16_t>(s.materials.size());
+      s.materials.push_back(read_material(mats.table(name), name, dir));
+    }
+    mats.require(!s.materials.empty(), "materials", "at least one material is needed");
+    mats.finish();
+  }
+
+  if (top.has("contact")) {
+    TableReader t = top.table("contact");
+    ContactSettings& c = s.contact;
+    if (t.number_or_auto("k_n", c.k_n)) t.require(c.k_n > 0, "k_n", "must be > 0 (N/m) or \"auto\"");
+    c.k_t_over_k_n = t.number("k_t_over_k_n", c.k_t_over_k_n);
+    t.require(c.k_t_over_k_n > 0, "k_t_over_k_n", "must be > 0");
+    c.k_r_over_k_t = t.number("k_r_over_k_t", c.k_r_over_k_t);
+    t.require(c.k_r_over_k_t > 0, "k_r_over_k_t", "must be > 0");
+    c.k_tw_over_k_t = t.number("k_tw_over_k_t", c.k_tw_over_k_t);
+    t.require(c.k_tw_over_k_t > 0, "k_tw_over_k_t", "must be > 0");
+    auto model = [&](const char* stage, const char* fallback) {
+      const std::string name = t.string(stage, fallback);
+      const int v = find_sub_model(stage, name);
+      t.require(v >= 0, stage, "unknown " + std::string(stage) + " model (known: " +
+                                   sub_model_names(stage) + ")");
+      return v;
+    };
+    const std::string normal = t.string("normal", "hooke");
+    t.require(normal == "hooke", "normal", "unknown normal model (known: hooke)");
+    c.models.tangential = static_cast<TangentialModel>(model("tangential", "linear_history"));
+    c.models.rolling = static_cast<RollingModel>(model("rolling", "none"));
+    c.models.twisting = static_cast<TwistingModel>(model("twisting", "none"));
+    for (TableReader p : t.tables("pair")) {
+      const std::vector<std::string> names = p.strings("materials");
+      p.require(names.size() == 2, "materials", "must name two materials: [\"a\", \"b\"]");
+      MaterialPairOverride o;
+      for (int k = 0; k < 2; ++k) {
+        auto it = s.material_index.find(names[k]);
+        p.require(it != s.material_index.end(), "materials", "names an unknown material");
+        (k == 0 ? o.a : o.b) = it->second;
+      }
+      o.mixed = mix_materials(s.materials[o.a], s.materials[o.b]);
+      read_material_fields(p, o.mixed);
+      p.finish();
+      s.pair_overrides.push_back(o);
+    }
+    t.finish();
+  }
+
+  if (top.has("timestep")) {
+    TableReader t = top.table("timestep");
+    TimestepSpec& ts = s.timestep;
+    if (t.number_or_auto("dt", ts.dt)) t.require(ts.dt > 0, "dt", "must be > 0 (s) or \"auto\"");
+    ts.steps_per_contact = t.number("steps_per_contact", ts.steps_per_contact);
+    t.require(ts.steps_per_contact >= 1, "steps_per_contact", "must be >= 1");
+    ts.min_steps_per_contact = t.number("min_steps_per_contact", ts.min_steps_per_contact);
+    ts.v_max = t.number("v_max", ts.v_max);
+    t.require(ts.v_max >= 0, "v_max", "must be >= 0 (m/s)");
+    ts.overlap_max = t.number("overlap_max", ts.overlap_max);
+    t.require(ts.overlap_max > 0 && ts.overlap_max < 1, "overlap_max", "must lie in (0, 1)");
+    ts.bed_height = t.number("bed_height", ts.bed_height);
+    ts.packing_fraction = t.number("packing_fraction", ts.packing_fraction);
+    t.require(ts.packing_fraction > 0 && ts.packing_fraction < 1, "packing_fraction",
+              "must lie in (0, 1)");
+    ts.skin = t.number("skin", ts.skin);
+    t.require(ts.skin >= 0, "skin", "must be >= 0 (m)");
+    t.finish();
+  }
+
+  {
+    std::size_t i = 0;
+    for (TableReader w : top.tables("walls")) s.walls.push_back(read_wall(w, s, i++));
+  }
+
+  {
+    TableReader g = top.table("grains");
+    if (g.has("checkpoint")) s.grains_checkpoint = g.string("checkpoint");
+    if (g.has("bed")) {
+      TableReader b = g.table("bed");
+      BedSpec& bed = s.bed;
+      bed.enabled = true;
+      const std::int64_t count = b.integer("count", 0);
+      b.require(count > 0, "count", "must be > 0");
+      bed.count = static_cast<std::size_t>(count);
+      bed.material = material_ref(b, "material", s);
+      bed.size = read_size(b.table("size"));
+      bed.region = read_region(b.table("region"));
+      bed.gap = b.number("gap", bed.gap);
+      b.require(bed.gap >= 0, "gap", "must be >= 0");
+      bed.seed = static_cast<std::uint64_t>(b.integer("seed", 1));
+      bed.save = b.string("save", "");
+      if (b.has("settle")) {
+        TableReader st = b.table("settle");
+        bed.settle_time_max = st.number("time_max", bed.settle_time_max);
+        st.require(bed.settle_time_max > 0, "time_max", "must be > 0 (s)");
+        bed.settle_ke_per_grain = st.number("ke_per_grain", bed.settle_ke_per_grain);
+        st.require(bed.settle_ke_per_grain >= 0, "ke_per_grain", "must be >= 0 (J)");
+        if (st.has("gravity")) bed.settle_gravity = st.vec3("gravity");
+        bed.settle_stiffness_factor = st.number("stiffness_factor", 1.0);
+        st.require(bed.settle_stiffness_factor > 0 && bed.settle_stiffness_factor <= 1,
+                   "stiffness_factor", "must lie in (0, 1]");
+        st.finish();
+      }
+      b.finish();
+    }
+    for (TableReader e : g.tables("list")) {
+      GrainSpec gs;
+      gs.name = e.string("name", "");
+      gs.position = e.vec3("position");
+      gs.velocity = e.vec3("velocity", Vec3::Zero());
+      gs.spin = e.vec3("spin", Vec3::Zero());
+      gs.radius = e.number("radius");
+      e.require(gs.radius > 0, "radius", "must be > 0 (m)");
+      gs.material = material_ref(e, "material", s);
+      gs.density = e.number("density", 0.0);
+      e.require(gs.density >= 0, "density", "must be > 0 (kg/m^3), or absent for the material's");
+      e.finish();
+      s.grains.push_back(gs);
+    }
+    g.require(s.bed.enabled || !s.grains.empty() || !s.grains_checkpoint.empty(), "bed",
+              "no grains: give [grains.bed], [[grains.list]] or grains.checkpoint");
+    g.finish();
+  }
+
+  if (top.has("output")) {
+    TableReader t = top.table("output");
+    OutputSpec& o = s.output;
+    o.snapshot_interval = t.number("snapshot_interval", o.snapshot_interval);
+    o.timeseries_interval = t.number("timeseries_interval", o.timeseries_interval);
+    o.checkpoint_interval = t.number("checkpoint_interval", o.checkpoint_interval);
+    o.progress_interval = t.number("progress_interval", o.progress_interval);
+    t.require(o.snapshot_interval >= 0, "snapshot_interval", "must be >= 0 (s)");
+    t.require(o.timeseries_interval >= 0, "timeseries_interval", "must be >= 0 (s)");
+    t.require(o.checkpoint_interval >= 0, "checkpoint_interval", "must be >= 0 (s)");
+    t.finish();
+  }
+
+  for (TableReader p : top.tables("probes")) {
+    ProbeSpec ps;
+    ps.type = p.string("type");
+    p.require(ps.type == "penetration", "type", "unknown probe (known: penetration)");
+    ps.grain = p.string("grain");
+    bool found = false;
+    for (const auto& g : s.grains) found = found || g.name == ps.grain;
+    p.require(found, "grain", "no [[grains.list]] entry has this name");
+    ps.column_radius = p.number("column_radius", 0.0);
+    p.finish();
+    s.probes.push_back(ps);
+  }
+  top.finish();
+  return s;
+}
+
+}  // namespace regolith

@@ -1,0 +1,210 @@
+#include "io/toml_reader.hpp"
+
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace regolith {
+
+TableReader::TableReader(const toml::table& table, std::string prefix, std::string file)
+    : table_(table), prefix_(std::move(prefix)), file_(std::move(file)) {}
+
+const toml::node* TableReader::get(const std::string& key) const {
+  used_.insert(key);
+  return table_.get(key);
+}
+
+bool TableReader::has(const std::string& key) const { return table_.contains(key); }
+
+std::string TableReader::value_text(const std::string& key) const {
+  const toml::node* n = table_.get(key);
+  if (!n) return "";
+  std::ostringstream s;
+  n->visit([&](auto&& v) { s << v; });
+  return s.str();
+}
+
+void TableReader::fail(const std::string& key, const std::string& what) const {
+  throw InputError(file_, full(key), value_text(key), what);
+}
+
+void TableReader::require(bool ok, const std::string& key, const std::string& what) const {
+  if (!ok) fail(key, what);
+}
+
+double TableReader::number(const std::string& key, double fallback) {
+  const toml::node* n = get(key);
+  if (!n) return fallback;
+  if (auto v = n->value<double>(); v && (n->is_floating_point() || n->is_integer())) return *v;
+  fail(key, "must be a number");
+}
+
+double TableReader::number(const std::string& key) {
+  if (!has(key)) fail(key, "is required");
+  return number(key, 0.0);
+}
+
+std::int64_t TableReader::integer(const std::string& key, std::int64_t fallback) {
+  const toml::node* n = get(key);
+  if (!n) return fallback;
+  if (n->is_integer()) return *n->value<std::int64_t>();
+  fail(key, "must be an integer");
+}
+
+bool TableReader::boolean(const std::string& key, bool fallback) {
+  const toml::node* n = get(key);
+  if (!n) return fallback;
+  if (n->is_boolean()) return *n->value<bool>();
+  fail(key, "must be true or false");
+}
+
+std::string TableReader::string(const std::string& key, const std::string& fallback) {
+  const toml::node* n = get(key);
+  if (!n) return fallback;
+  if (n->is_string()) return *n->value<std::string>();
+  fail(key, "must be a string");
+}
+
+std::string TableReader::string(const std::string& key) {
+  if (!has(key)) fail(key, "is required");
+  return string(key, "");
+}
+
+std::vector<double> TableReader::numbers(const std::string& key) {
+  const toml::node* n = get(key);
+  std::vector<double> out;
+  if (!n) return out;
+  const toml::array* a = n->as_array();
+  if (!a) fail(key, "must be an array of numbers");
+  for (const auto& e : *a) {
+    auto v = e.value<double>();
+    if (!v || !(e.is_floating_point() || e.is_integer())) fail(key, "must be an array of numbers");
+    out.push_back(*v);
+  }
+  return out;
+}
+
+std::vector<std::string> TableReader::strings(const std::string& key) {
+  const toml::node* n = get(key);
+  std::vector<std::string> out;
+  if (!n) return out;
+  const toml::array* a = n->as_array();
+  if (!a) fail(key, "must be an array of strings");
+  for (const auto& e : *a) {
+    if (!e.is_string()) fail(key, "must be an array of strings");
+    out.push_back(*e.value<std::string>());
+  }
+  return out;
+}
+
+Vec3 TableReader::vec3(const std::string& key, const Vec3& fallback) {
+  if (!has(key)) {
+    used_.insert(key);
+    return fallback;
+  }
+  const std::vector<double> v = numbers(key);
+  if (v.size() != 3) fail(key, "must be an array of 3 numbers");
+  return Vec3(v[0], v[1], v[2]);
+}
+
+Vec3 TableReader::vec3(const std::string& key) {
+  if (!has(key)) fail(key, "is required");
+  return vec3(key, Vec3::Zero());
+}
+
+bool TableReader::number_or_auto(const std::string& key, double& value) {
+  const toml::node* n = get(key);
+  if (!n) return false;
+  if (n->is_string() && *n->value<std::string>() == "auto") return false;
+  if (n->is_floating_point() || n->is_integer()) {
+    value = *n->value<double>();
+    return true;
+  }
+  fail(key, "must be a number or \"auto\"");
+}
+
+bool TableReader::has_table(const std::string& key) const {
+  const toml::node* n = table_.get(key);
+  return n && n->is_table();
+}
+
+TableReader TableReader::table(const std::string& key) {
+  const toml::node* n = get(key);
+  if (!n) fail(key, "is required");
+  if (!n->is_table()) fail(key, "must be a table");
+  return TableReader(*n->as_table(), full(key), file_);
+}
+
+std::vector<TableReader> TableReader::tables(const std::string& key) {
+  std::vector<TableReader> out;
+  const toml::node* n = get(key);
+  if (!n) return out;
+  const toml::array* a = n->as_array();
+  if (!a) fail(key, "must be an array of tables ([[" + full(key) + "]])");
+  int i = 0;
+  for (const auto& e : *a) {
+    if (!e.is_table()) fail(key, "must be an array of tables");
+    out.emplace_back(*e.as_table(), full(key) + "[" + std::to_string(i++) + "]", file_);
+  }
+  return out;
+}
+
+std::vector<std::string> TableReader::keys() const {
+  std::vector<std::string> k;
+  for (const auto& [key, node] : table_) k.emplace_back(key.str());
+  return k;
+}
+
+void TableReader::finish() const {
+  for (const auto& [key, node] : table_) {
+    const std::string k(key.str());
+    if (!used_.count(k)) throw InputError(file_, full(k), value_text(k), "unknown key");
+  }
+}
+
+void apply_override(toml::table& root, const std::string& assignment, const std::string& file) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set " + assignment + ": expected key=value");
+  const std::string path = assignment.substr(0, eq);
+  std::string value = assignment.substr(eq + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", value}};  // a bare word: take it as a string
+  }
+  // walk the dotted path, creating tables; a numeric segment indexes an array of tables
+  toml::node* cur = &root;
+  std::size_t start = 0;
+  std::vector<std::string> parts;
+  while (true) {
+    const auto dot = path.find('.', start);
+    parts.push_back(path.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    const std::string& p = parts[i];
+    if (auto* t = cur->as_table()) {
+      if (!t->contains(p)) t->insert(p, toml::table{});
+      cur = t->get(p);
+    } else if (auto* a = cur->as_array()) {
+      std::size_t idx = 0;
+      try {
+        idx = std::stoul(p);
+      } catch (...) {
+        throw InputError(file, path, value, "'" + p + "' must be an index into the array");
+      }
+      if (idx >= a->size()) throw InputError(file, path, value, "index " + p + " is out of range");
+      cur = a->get(idx);
+    } else {
+      throw InputError(file, path, value, "'" + parts[i - 1] + "' is not a table");
+    }
+  }
+  toml::table* t = cur->as_table();
+  if (!t) throw InputError(file, path, value, "the parent of the key is not a table");
+  t->insert_or_assign(parts.back(), *parsed.get("v"));
+}
+
+}  // namespace regolith

@@ -1,0 +1,223 @@
+#include "sim/setup.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/checkpoint.hpp"
+
+namespace regolith {
+
+namespace {
+
+std::vector<double> bed_radii(const Scenario& s) {
+  std::mt19937_64 rng(s.bed.seed);
+  return draw_radii(s.bed.size, s.bed.count, rng);
+}
+
+double density_of(const Scenario& s, const GrainSpec& g) {
+  return g.density > 0 ? g.density : s.materials[g.material].density;
+}
+
+// What a cached settled bed must match to be reused: the bed, the materials, the contact law,
+// the walls, gravity and the step.
+std::string bed_fingerprint(const Scenario& s, const DerivedTimestep& d) {
+  std::ostringstream f;
+  f.precision(17);
+  f << "bed v1 count=" << s.bed.count << " seed=" << s.bed.seed << " gap=" << s.bed.gap
+    << " size=" << int(s.bed.size.kind) << "," << s.bed.size.radius << "," << s.bed.size.mean << ","
+    << s.bed.size.sigma << "," << s.bed.size.cutoff_sigmas << "," << s.bed.size.r_min << ","
+    << s.bed.size.r_max << "," << s.bed.size.index << " region=" << int(s.bed.region.kind)
+    << "," << s.bed.region.lo.transpose() << "," << s.bed.region.hi.transpose() << ","
+    << s.bed.region.base_center.transpose() << "," << s.bed.region.radius << ","
+    << s.bed.region.height << " settle=" << s.bed.settle_time_max << ","
+    << s.bed.settle_ke_per_grain << "," << s.bed.settle_stiffness_factor << " k_n=" << d.k_n << " dt=" << d.dt << " skin=" << d.skin;
+  const Material& m = s.materials[s.bed.material];
+  f << " material=" << m.density << "," << m.restitution_normal << "," << m.restitution_tangential
+    << "," << m.friction_static << "," << m.friction_rolling << "," << m.friction_twisting;
+  f << " models=" << int(s.contact.models.tangential) << int(s.contact.models.rolling)
+    << int(s.contact.models.twisting) << " g=" << s.gravity.transpose();
+  if (s.bed.settle_gravity) f << " settle_g=" << s.bed.settle_gravity->transpose();
+  for (const Wall& w : s.walls)
+    f << " wall=" << w.name << "," << int(w.shape) << "," << w.origin0.transpose() << ","
+      << w.frame0.col(2).transpose() << "," << w.half_length_1 << "," << w.half_length_2 << ","
+      << w.rho0 << "," << w.z0 << "," << w.rho1 << "," << w.z1 << "," << w.shell_radius << ","
+      << int(w.motion.kind) << "," << s.materials[w.material].friction_static;
+  return f.str();
+}
+
+SimulationSettings settings_for(const Scenario& s, const DerivedTimestep& d, int threads) {
+  SimulationSettings st;
+  st.dt = d.dt;
+  st.gravity = s.gravity;
+  st.skin = d.skin;
+  st.threads = threads;
+  st.models = s.contact.models;
+  st.max_overlap_ratio = s.max_overlap_ratio;
+  return st;
+}
+
+ContactSettings contact_for(const Scenario& s, const DerivedTimestep& d) {
+  ContactSettings c = s.contact;
+  c.k_n = d.k_n;
+  return c;
+}
+
+}  // namespace
+
+Particles grain_masses(const Scenario& s) {
+  Particles p;
+  if (!s.grains_checkpoint.empty()) p = read_checkpoint(s.grains_checkpoint).particles;
+  if (s.bed.enabled) {
+    const double rho = s.materials[s.bed.material].density;
+    std::int64_t id = static_cast<std::int64_t>(p.size());
+    for (double r : bed_radii(s)) p.add(id++, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), r, rho, s.bed.material);
+  }
+  for (const GrainSpec& g : s.grains)
+    p.add(static_cast<std::int64_t>(p.size()), g.position, g.velocity, g.spin, g.radius,
+          density_of(s, g), g.material);
+  return p;
+}
+
+void check_initial_overlaps(const Scenario& s, const Particles& p, const std::vector<Wall>& walls,
+                            std::size_t first_checked) {
+  NeighbourList nl;
+  nl.configure(p.radius, 0.0);
+  nl.rebuild(p, 1);
+  const double bound = s.max_initial_overlap;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+      const std::size_t j = nl.partner[k];
+      if (i < first_checked && j < first_checked) continue;
+      const double overlap = p.radius[i] + p.radius[j] - (p.position[i] - p.position[j]).norm();
+      if (overlap > bound * std::min(p.radius[i], p.radius[j])) {
+        std::ostringstream m;
+        m << "grains " << p.id[i] << " and " << p.id[j] << " overlap by " << overlap << " m ("
+          << 100 * overlap / std::min(p.radius[i], p.radius[j])
+          << "% of the smaller radius) at the start; the bound is simulation.max_initial_overlap = "
+          << bound;
+        throw InputError(s.path.string(), "grains", "", m.str());
+      }
+    }
+  for (const Wall& w : walls)
+    for (std::size_t i = first_checked; i < p.size(); ++i) {
+      const double overlap = p.radius[i] - w.closest(p.position[i]).distance;
+      if (overlap > bound * p.radius[i]) {
+        std::ostringstream m;
+        m << "grain " << p.id[i] << " overlaps wall '" << w.name << "' by " << overlap
+          << " m at the start; the bound is simulation.max_initial_overlap = " << bound;
+        throw InputError(s.path.string(), "grains", "", m.str());
+      }
+    }
+}
+
+Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress) {
+  Setup out;
+  const Particles masses = grain_masses(s);
+  out.timestep = derive_timestep(s, masses);
+  const DerivedTimestep& d = out.timestep;
+
+  Particles grains;
+  CheckpointState start;
+  bool have_start = false;
+  if (!s.grains_checkpoint.empty()) {
+    start = read_checkpoint(s.grains_checkpoint);
+    grains = start.particles;
+    have_start = true;
+  }
+
+  if (s.bed.enabled) {
+    const std::string fingerprint = bed_fingerprint(s, d);
+    bool cached = false;
+    if (!s.bed.save.empty() && std::filesystem::exists(s.bed.save)) {
+      CheckpointState c = read_checkpoint(s.bed.save);
+      if (c.scenario_toml == fingerprint && !have_start) {
+        start = std::move(c);
+        grains = start.particles;
+        have_start = true;
+        cached = true;
+        out.bed_from_cache = true;
+      }
+    }
+    if (!cached) {
+      Particles bed = grains;
+      std::mt19937_64 rng(s.bed.seed);
+      const std::vector<double> radii = draw_radii(s.bed.size, s.bed.count, rng);
+      place_grains(radii, s.bed.region, s.bed.gap, s.materials[s.bed.material].density,
+                   s.bed.material, static_cast<std::int64_t>(bed.size()), rng, bed, s.path.string(),
+                   "grains.bed.region");
+      SimulationSettings st = settings_for(s, d, threads);
+      if (s.bed.settle_gravity) st.gravity = *s.bed.settle_gravity;
+      ContactSettings soft = contact_for(s, d);
+      soft.k_n *= s.bed.settle_stiffness_factor;
+      st.dt /= std::sqrt(s.bed.settle_stiffness_factor);
+      Simulation settle(bed, s.walls, s.materials, soft, s.pair_overrides, st);
+      settle.initialize();
+      double mean_mass = 0, mean_r = 0;
+      for (std::size_t i = 0; i < bed.size(); ++i) {
+        mean_mass += bed.mass[i] / bed.size();
+        mean_r += bed.radius[i] / bed.size();
+      }
+      const double g = std::max(st.gravity.norm(), 1e-12);
+      const double threshold = s.bed.settle_ke_per_grain > 0 ? s.bed.settle_ke_per_grain
+                                                              : 1e-6 * mean_mass * g * mean_r;
+      const std::int64_t check_every = std::max<std::int64_t>(1, static_cast<std::int64_t>(1e-3 / st.dt));
+      double ke = 0;
+      // settle for at least the free-fall time through the region before testing the energy
+      const double fall = std::sqrt(2.0 * 0.05 / g);
+      while (settle.time() < s.bed.settle_time_max) {
+        settle.step();
+        if (settle.step_index() % check_every == 0) {
+          ke = settle.kinetic_energy() / bed.size();
+          if (progress) progress(settle.time(), ke, threshold);
+          if (settle.time() > std::min(fall, 0.5 * s.bed.settle_time_max) && ke < threshold) break;
+        }
+      }
+      start = settle.checkpoint(fingerprint);
+      grains = start.particles;
+      have_start = true;
+      for (auto& v : grains.velocity) v.setZero();
+      for (auto& w : grains.spin) w.setZero();
+      start.particles = grains;
+      if (!s.bed.save.empty()) {
+        std::filesystem::create_directories(std::filesystem::absolute(s.bed.save).parent_path());
+        write_checkpoint(s.bed.save, start);
+      }
+    }
+    // settled grains come to rest exactly; the run starts from there
+    for (auto& v : grains.velocity) v.setZero();
+    for (auto& w : grains.spin) w.setZero();
+  }
+  out.bed_grains = grains.size();
+
+  for (const GrainSpec& g : s.grains) {
+    out.named_grain.push_back(grains.size());
+    grains.add(static_cast<std::int64_t>(grains.size()), g.position, g.velocity, g.spin, g.radius,
+               density_of(s, g), g.material);
+  }
+  check_initial_overlaps(s, grains, s.walls, out.bed_grains);
+
+  out.sim = std::make_unique<Simulation>(grains, s.walls, s.materials, contact_for(s, d),
+                                         s.pair_overrides, settings_for(s, d, threads));
+  if (have_start) {
+    // keep the bed's grain-grain springs: extend its rows with empty rows for added grains
+    CheckpointState carry = start;
+    carry.particles = grains;
+    carry.time = 0;
+    carry.step = 0;
+    carry.last_rebuild_time = 0;
+    carry.walls.clear();
+    const std::uint32_t end = carry.row_start.empty() ? 0 : carry.row_start.back();
+    carry.row_start.resize(grains.size() + 1, end);
+    carry.reference_position = grains.position;
+    out.sim->restore(carry);
+    out.sim->initialize();
+  } else {
+    out.sim->initialize();
+  }
+  return out;
+}
+
+}  // namespace regolith

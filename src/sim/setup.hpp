@@ -1,0 +1,36 @@
+// From a scenario to a ready simulation: grains (settled bed, checkpoint, explicit list),
+// derived k_n and dt, the initial-overlap check.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "io/scenario.hpp"
+#include "sim/simulation.hpp"
+#include "sim/timestep.hpp"
+
+namespace regolith {
+
+// Called now and then while a bed settles: simulated time (s), kinetic energy per grain (J).
+using SettleProgress = std::function<void(double time, double ke_per_grain, double threshold)>;
+
+struct Setup {
+  DerivedTimestep timestep;
+  std::unique_ptr<Simulation> sim;
+  std::vector<std::size_t> named_grain;  // slot of each [[grains.list]] entry, in order
+  std::size_t bed_grains = 0;            // bed grains occupy slots [0, bed_grains)
+  bool bed_from_cache = false;
+};
+
+// Grains with radii and masses only (for validate and for deriving dt before placing a bed).
+Particles grain_masses(const Scenario& s);
+
+// Builds everything; settles and caches the bed when the scenario asks for one.
+Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress);
+
+// Grain-grain and grain-wall overlaps above max_initial_overlap * radius are refused.
+void check_initial_overlaps(const Scenario& s, const Particles& p, const std::vector<Wall>& walls,
+                            std::size_t first_checked);
+
+}  // namespace regolith

@@ -1,0 +1,104 @@
+#include "sim/timestep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "granular/contact_law.hpp"
+
+namespace regolith {
+
+namespace {
+
+double bed_area(const BedRegion& r) {
+  if (r.kind == BedRegion::Kind::kCylinder) return kPi * r.radius * r.radius;
+  return (r.hi.x() - r.lo.x()) * (r.hi.y() - r.lo.y());
+}
+
+}  // namespace
+
+DerivedTimestep derive_timestep(const Scenario& s, const Particles& grains) {
+  DerivedTimestep d;
+  const std::string file = s.path.string();
+  if (grains.size() == 0) throw InputError(file, "grains", "", "the scenario has no grains");
+  std::vector<double> r = grains.radius;
+  std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
+  d.median_radius = r[r.size() / 2];
+  // bed grains: all but large intruders (> 4 median radii), as the neighbour list classifies them
+  double mass_sum = 0, min_mass = 1e300, min_r = 1e300, volume = 0, rho_sum = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < grains.size(); ++i) {
+    if (grains.radius[i] > 4 * d.median_radius) continue;
+    mass_sum += grains.mass[i];
+    min_mass = std::min(min_mass, grains.mass[i]);
+    min_r = std::min(min_r, grains.radius[i]);
+    const double v = 4.0 / 3.0 * kPi * std::pow(grains.radius[i], 3);
+    volume += v;
+    rho_sum += grains.mass[i];
+    ++count;
+  }
+  d.typical_mass = mass_sum / count;
+  d.smallest_radius = min_r;
+  const double x_max = s.timestep.overlap_max * min_r;
+  const double g = s.gravity.norm();
+  const double rho = rho_sum / volume;
+  const double size = 2.0 * std::cbrt(volume / count * 3.0 / (4.0 * kPi));  // mean diameter
+  d.bed_height = s.timestep.bed_height;
+  if (d.bed_height == 0 && s.bed.enabled)
+    d.bed_height = volume / (s.timestep.packing_fraction * bed_area(s.bed.region));
+  const double phi = s.timestep.packing_fraction;
+  if (s.timestep.v_max > 0) d.k_n_kinetic = d.typical_mass * std::pow(s.timestep.v_max / x_max, 2);
+  if (g > 0 && d.bed_height > 0) d.k_n_overburden = phi * rho * g * d.bed_height * size * size / x_max;
+
+  d.k_n_given = s.contact.k_n > 0;
+  d.k_n = d.k_n_given ? s.contact.k_n : std::max(d.k_n_kinetic, d.k_n_overburden);
+  if (d.k_n <= 0)
+    throw InputError(file, "contact.k_n", "\"auto\"",
+                     "cannot derive k_n: give timestep.v_max (Eq. 1.13) or gravity with a bed "
+                     "(Eq. 1.14), or set contact.k_n in N/m");
+
+  d.shortest_contact = kPi * std::sqrt(0.5 * min_mass / d.k_n);
+  d.dt_given = s.timestep.dt > 0;
+  d.dt = d.dt_given ? s.timestep.dt : d.shortest_contact / s.timestep.steps_per_contact;
+  d.steps_per_contact = d.shortest_contact / d.dt;
+  if (d.steps_per_contact < s.timestep.min_steps_per_contact) {
+    std::ostringstream m;
+    m << "the time step resolves the shortest contact (" << d.shortest_contact
+      << " s, two of the lightest grains at k_n = " << d.k_n << " N/m) with only "
+      << d.steps_per_contact << " steps; at least " << s.timestep.min_steps_per_contact
+      << " are needed (30 recommended): use dt <= " << d.shortest_contact / 30 << " s";
+    std::ostringstream v;
+    v << d.dt;
+    throw InputError(file, "timestep.dt", v.str(), m.str());
+  }
+  if (s.timestep.v_max > 0) d.expected_overlap_kinetic = s.timestep.v_max * std::sqrt(d.typical_mass / d.k_n);
+  if (d.k_n_overburden > 0) d.expected_overlap_overburden = phi * rho * g * d.bed_height * size * size / d.k_n;
+  d.skin = s.timestep.skin > 0 ? s.timestep.skin : 0.2 * d.median_radius;
+  return d;
+}
+
+std::string describe(const DerivedTimestep& d, const Scenario& s) {
+  std::ostringstream o;
+  o << "k_n                    = " << d.k_n << " N/m" << (d.k_n_given ? " (given)" : " (derived)") << "\n";
+  if (d.k_n_kinetic > 0) o << "  Eq. 1.13 (kinetic)   = " << d.k_n_kinetic << " N/m, v_max = " << s.timestep.v_max << " m/s\n";
+  if (d.k_n_overburden > 0)
+    o << "  Eq. 1.14 (overburden)= " << d.k_n_overburden << " N/m, H = " << d.bed_height << " m\n";
+  o << "k_t                    = " << d.k_n * s.contact.k_t_over_k_n << " N/m\n";
+  o << "typical grain mass     = " << d.typical_mass << " kg\n";
+  o << "smallest radius        = " << d.smallest_radius << " m\n";
+  o << "shortest contact       = " << d.shortest_contact << " s\n";
+  o << "dt                     = " << d.dt << " s" << (d.dt_given ? " (given)" : " (derived)") << "\n";
+  o << "steps per contact      = " << d.steps_per_contact << "\n";
+  if (d.expected_overlap_kinetic > 0)
+    o << "expected max overlap   = " << d.expected_overlap_kinetic << " m = "
+      << 100 * d.expected_overlap_kinetic / d.smallest_radius << "% of the smallest radius (impacts at v_max)\n";
+  if (d.expected_overlap_overburden > 0)
+    o << "expected static overlap= " << d.expected_overlap_overburden << " m = "
+      << 100 * d.expected_overlap_overburden / d.smallest_radius << "% of the smallest radius (bed bottom)\n";
+  o << "neighbour skin         = " << d.skin << " m\n";
+  o << "steps for the run      = " << static_cast<long long>(std::ceil(s.duration / d.dt)) << "\n";
+  return o.str();
+}
+
+}  // namespace regolith
