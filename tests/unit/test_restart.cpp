@@ -1,0 +1,92 @@
+// A restart from a checkpoint continues bit-identically to the uninterrupted run (same thread
+// count), and the same run twice is bit-identical (determinism).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <random>
+
+#include "../support/harness.hpp"
+#include "io/checkpoint.hpp"
+
+namespace regolith {
+namespace {
+
+std::unique_ptr<Simulation> make(int threads) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Particles p;
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 x(0.003 + 0.0035 * (i % 8), 0.003 + 0.0035 * ((i / 8) % 8), 0.002 + 0.0035 * (i / 64));
+    p.add(i, x, Vec3(u(rng) - 0.5, u(rng) - 0.5, -u(rng)) * 0.1, Vec3::Zero(), 1.3e-3 + 2e-4 * u(rng),
+          2500, 0);
+  }
+  std::vector<Wall> walls = {testing::floor_plane()};
+  Wall side;
+  side.name = "side";
+  side.shape = WallShape::kAxisymmetric;
+  side.origin0 = Vec3(0.015, 0.015, 0);
+  side.rho0 = side.rho1 = 0.02;
+  side.z1 = 0.05;
+  side.side = WallSide::kInner;
+  side.motion.kind = MotionKind::kOscillation;  // a shaking container
+  side.motion.amplitude = 1e-3;
+  side.motion.angular_frequency = 60;
+  walls.push_back(side);
+  Material m = testing::material(0.5, 0.5, 0.6, 0.1);
+  m.friction_twisting = 0.05;
+  auto sim = std::make_unique<Simulation>(
+      p, walls, std::vector<Material>{m},
+      testing::contact(2e3, TangentialModel::kLinearHistory, RollingModel::kSds, TwistingModel::kSds),
+      std::vector<MaterialPairOverride>{}, testing::settings(2e-5, Vec3(0, 0, -9.81), 3e-4, threads));
+  sim->initialize();
+  return sim;
+}
+
+void expect_bit_identical(const Particles& a, const Particles& b) {
+  ASSERT_EQ(a.size(), b.size());
+  const std::size_t bytes = a.size() * sizeof(Vec3);
+  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.spin.data(), b.spin.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.force.data(), b.force.data(), bytes), 0);
+}
+
+class Restart : public ::testing::TestWithParam<int> {};
+
+TEST_P(Restart, BitIdenticalToUninterruptedRun) {
+  const int threads = GetParam();
+  const int n = 1500;
+  auto straight = make(threads);
+  for (int s = 0; s < 2 * n; ++s) straight->step();
+  ASSERT_GT(straight->neighbours().rebuilds, 3) << "the lists must be rebuilt along the way";
+
+  auto first = make(threads);
+  for (int s = 0; s < n; ++s) first->step();
+  const auto path = std::filesystem::temp_directory_path() / "regolith_restart_test.h5";
+  write_checkpoint(path, first->checkpoint("test"));
+  first.reset();
+
+  auto resumed = make(threads);
+  resumed->restore(read_checkpoint(path));
+  EXPECT_EQ(resumed->step_index(), n);
+  for (int s = 0; s < n; ++s) resumed->step();
+  expect_bit_identical(straight->grains, resumed->grains);
+  EXPECT_EQ(straight->time(), resumed->time());
+  std::filesystem::remove(path);
+}
+
+TEST_P(Restart, SameRunTwiceIsBitIdentical) {
+  auto a = make(GetParam());
+  auto b = make(GetParam());
+  for (int s = 0; s < 1000; ++s) {
+    a->step();
+    b->step();
+  }
+  expect_bit_identical(a->grains, b->grains);
+}
+
+INSTANTIATE_TEST_SUITE_P(Threads, Restart, ::testing::Values(1, 2));
+
+}  // namespace
+}  // namespace regolith
