@@ -33,7 +33,7 @@ struct BedSpec {
   BedRegion region;
   double gap = 0.05;                // lattice spacing = largest diameter * (1 + gap)
   double settle_time_max = 2.0;     // s
-  double settle_ke_per_grain = 0;   // J; 0 = 1e-6 m g r of a mean grain
+  double settle_ke_per_grain = 0;   // J; 0 = 1e-4 m g r of a mean grain (speeds ~ 1 cm/s)
   std::optional<Vec3> settle_gravity;  // m/s^2, default: the scenario's gravity
   // Settling may use a softer spring (k_n * factor) with a step longer by 1/sqrt(factor), so
   // the same steps resolve a contact; the settled bed then relaxes a little under the real k_n.

@@ -162,7 +162,7 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
       }
       const double g = std::max(st.gravity.norm(), 1e-12);
       const double threshold = s.bed.settle_ke_per_grain > 0 ? s.bed.settle_ke_per_grain
-                                                              : 1e-6 * mean_mass * g * mean_r;
+                                                              : 1e-4 * mean_mass * g * mean_r;
       const std::int64_t check_every = std::max<std::int64_t>(1, static_cast<std::int64_t>(1e-3 / st.dt));
       double ke = 0;
       // settle for at least the free-fall time through the region before testing the energy
