@@ -69,7 +69,7 @@ Scenario bench_scenario(std::size_t grains, const std::string& cache) {
   s.bed.region.lo = Vec3::Zero();
   s.bed.region.hi = Vec3(side, side, 5.0);
   s.bed.gap = 0.0;
-  s.bed.settle_time_max = 1.5;
+  s.bed.settle_time_max = 0.6;  // s: from the FCC fill the bed is at rest well before
   s.bed.save = cache + "/bed_" + std::to_string(grains) + ".h5";
   s.duration = 1.0;
   return s;
@@ -81,9 +81,10 @@ int command_bench(const BenchOptions& o) {
   std::filesystem::create_directories(o.bed_cache);
   const Scenario s = bench_scenario(o.grains, o.bed_cache);
   ProgressLine settle_line("settling bench bed", s.bed.settle_time_max, 2.0);
-  Setup setup = build_setup(s, o.threads, [&](double t, double ke, double thr) {
-    settle_line.update(t, std::llround(t / 1e-3), s.bed.count,
-                       "KE/grain " + std::to_string(ke) + " J (target " + std::to_string(thr) + ")");
+  Setup setup = build_setup(s, o.threads, [&](double t, long long step, double ke, double thr) {
+    char extra[96];
+    std::snprintf(extra, sizeof extra, "KE/grain %.3g J (target %.3g)", ke, thr);
+    settle_line.update(t, step, s.bed.count, extra);
   });
   settle_line.finish();
   Simulation& sim = *setup.sim;
@@ -103,6 +104,8 @@ int command_bench(const BenchOptions& o) {
               o.threads, o.steps, wall, setup.bed_from_cache ? "from cache" : "settled now");
   std::printf("contacts per grain: %.2f (grain-grain pairs and wall contacts, counted once)\n",
               contacts / o.steps / n);
+  std::printf("neighbour list entries per grain: %.2f (skin %.3g m)\n",
+              double(sim.neighbours().pair_count()) / n, sim.settings().skin);
   std::printf("neighbour rebuilds: %lld\n", static_cast<long long>(sim.neighbours().rebuilds - rebuilds0));
   Profile& p = sim.profile();
   for (int k = 0; k < int(Stage::kCount); ++k)

@@ -96,7 +96,6 @@ int command_validate(const std::string& file, const std::vector<std::string>& ov
   const Scenario s = load_scenario(file, overrides);
   const Particles masses = grain_masses(s);
   const DerivedTimestep d = derive_timestep(s, masses);
-  for (const GrainSpec& g : s.grains) (void)g;
   std::cout << "scenario " << s.path.string() << " is valid: '" << s.name << "', "
             << masses.size() << " grains, " << s.walls.size() << " walls, "
             << s.materials.size() << " materials, duration " << s.duration << " s\n"
@@ -113,10 +112,11 @@ int command_run(const RunOptions& o) {
   std::cerr << "regolith: scenario '" << s.name << "' (" << s.path.string() << "), " << threads
             << " thread(s)\n";
   ProgressLine settle_line("settling bed", s.bed.settle_time_max, 2.0);
-  Setup setup = build_setup(s, threads, [&](double t, double ke, double thr) {
+  Setup setup = build_setup(s, threads, [&](double t, long long step, double ke, double thr) {
     std::ostringstream e;
+    e.precision(3);
     e << "KE/grain " << ke << " J (target " << thr << ")";
-    settle_line.update(t, std::llround(t / 1e-3), s.bed.count, e.str());
+    settle_line.update(t, step, s.bed.count, e.str());
   });
   settle_line.finish();
   Simulation& sim = *setup.sim;
@@ -189,8 +189,6 @@ int command_run(const RunOptions& o) {
             << " s: " << steps * sim.grains.size() / std::max(wall, 1e-9)
             << " particle-steps/s\n";
   for (const auto& p : probes) {
-    const auto r = row_for(sim, probes);
-    (void)r;
     std::cerr << "regolith: final penetration depth of '" << p.name << "' = "
               << p.surface_z - (sim.grains.position[p.slot].z() - sim.grains.radius[p.slot])
               << " m\n";

@@ -73,21 +73,35 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
     lo = region.base_center - Vec3(region.radius, region.radius, 0);
     hi = region.base_center + Vec3(region.radius, region.radius, region.height);
   }
-  // lattice sites inside the region, at least r_max from its boundary, bottom layer first
+  // Face-centred cubic sites (nearest-neighbour distance = spacing) inside the region, at least
+  // r_max from its boundary, bottom layer first: a packing fraction of 0.74 (d/spacing)^3, close
+  // to that of the settled bed, so grains fall little while settling.
   std::vector<Vec3> sites;
-  const int nx = static_cast<int>(std::floor((hi.x() - lo.x() - 2 * r_max) / spacing)) + 1;
-  const int ny = static_cast<int>(std::floor((hi.y() - lo.y() - 2 * r_max) / spacing)) + 1;
-  const int nz = static_cast<int>(std::floor((hi.z() - lo.z() - 2 * r_max) / spacing)) + 1;
-  for (int k = 0; k < nz && sites.size() < radii.size(); ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const Vec3 x = lo + Vec3::Constant(r_max) + spacing * Vec3(i, j, k);
-        if (region.kind == BedRegion::Kind::kCylinder) {
-          const double rho = std::hypot(x.x() - region.base_center.x(), x.y() - region.base_center.y());
-          if (rho > region.radius - r_max) continue;
-        }
-        sites.push_back(x);
-      }
+  const double a = spacing * std::sqrt(2.0);  // cube edge
+  const Vec3 basis[4] = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
+  const Vec3 room = hi - lo - Vec3::Constant(2 * r_max);
+  if (room.minCoeff() >= 0) {
+    const int nx = static_cast<int>(std::floor(room.x() / a)) + 1;
+    const int ny = static_cast<int>(std::floor(room.y() / a)) + 1;
+    const int nz = static_cast<int>(std::floor(room.z() / a)) + 1;
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i)
+          for (const Vec3& b : basis) {
+            const Vec3 x = lo + Vec3::Constant(r_max) + a * (Vec3(i, j, k) + b);
+            if ((x - lo).minCoeff() < r_max - 1e-12 || (hi - x).minCoeff() < r_max - 1e-12) continue;
+            if (region.kind == BedRegion::Kind::kCylinder) {
+              const double rho = std::hypot(x.x() - region.base_center.x(), x.y() - region.base_center.y());
+              if (rho > region.radius - r_max) continue;
+            }
+            sites.push_back(x);
+          }
+    std::sort(sites.begin(), sites.end(), [](const Vec3& p, const Vec3& q) {
+      if (p.z() != q.z()) return p.z() < q.z();
+      if (p.y() != q.y()) return p.y() < q.y();
+      return p.x() < q.x();
+    });
+  }
   if (sites.size() < radii.size()) {
     std::ostringstream m;
     m << "the region holds only " << sites.size() << " of the " << radii.size()

@@ -34,9 +34,9 @@ struct BedRegion {
 // Draws `count` radii (m).
 std::vector<double> draw_radii(const SizeDistribution& d, std::size_t count, std::mt19937_64& rng);
 
-// Places grains of the given radii, largest first, on a jittered cubic lattice filling the
-// region from the bottom up, so that no two overlap. Spacing is the largest diameter times
-// (1 + gap). Throws InputError if the region cannot hold them (names `region_key`).
+// Places grains of the given radii on a jittered face-centred cubic lattice filling the region
+// from the bottom up, so that no two overlap: nearest sites are the largest diameter times
+// (1 + gap) apart, and each grain is jittered within its free play. Throws InputError if the region cannot hold them (names `region_key`).
 void place_grains(const std::vector<double>& radii, const BedRegion& region, double gap,
                   double density, std::uint16_t material, std::int64_t first_id,
                   std::mt19937_64& rng, Particles& out, const std::string& file,

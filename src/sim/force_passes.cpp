@@ -9,6 +9,60 @@ namespace regolith {
 
 namespace {
 
+// The rows [i0, i1) of the neighbour list. `flatten` makes GCC inline the kernel and Eigen's
+// small-vector loops into this one loop body (measured on the 2e4-grain bench: 3.1e6 -> 5.7e6 particle-steps/s on one thread).
+template <TangentialModel TM, RollingModel RM, TwistingModel WM>
+[[gnu::flatten]] PassStats pair_rows(Particles& p, NeighbourList& list, const PassContext& ctx,
+                                     std::size_t i0, std::size_t i1, Vec3* force, Vec3* torque) {
+  PassStats st;
+  const Vec3* x = p.position.data();
+  const Vec3* v = p.velocity.data();
+  const Vec3* w = p.spin.data();
+  const double* r = p.radius.data();
+  for (std::size_t i = i0; i < i1; ++i) {
+    const std::uint32_t k0 = list.row_start[i], k1 = list.row_start[i + 1];
+    if (k0 == k1) continue;
+    const Vec3 xi = x[i];
+    const double ri = r[i];
+    const PairParams* row_params = ctx.pair_table + p.material[i] * ctx.n_materials;
+    Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+    for (std::uint32_t k = k0; k < k1; ++k) {
+      const std::uint32_t j = list.partner[k];
+      const Vec3 d = x[j] - xi;
+      const double dist2 = d.squaredNorm();
+      const double rsum = ri + r[j];
+      ContactHistory& h = list.history[k];
+      if (dist2 >= rsum * rsum) {
+        h = ContactHistory{};
+        continue;
+      }
+      const double dist = std::sqrt(dist2);
+      ContactKinematics c;
+      c.overlap = rsum - dist;
+      c.normal = d * (1.0 / dist);
+      // contact point halfway through the overlap: c = x_i + l_i n = x_j - l_j n
+      const double li = ri - 0.5 * c.overlap, lj = r[j] - 0.5 * c.overlap;
+      c.lever_i = li;
+      c.relative_velocity = v[j] - v[i] - (lj * w[j] + li * w[i]).cross(c.normal);
+      c.relative_spin = w[i] - w[j];
+      c.reduced_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+      c.reduced_inertia = 1.0 / (p.inv_inertia[i] + p.inv_inertia[j]);
+      c.effective_radius = li * lj / (li + lj);
+      const ContactResult res = contact_kernel<TM, RM, WM>(row_params[p.material[j]], c, h, ctx.dt);
+      const Vec3 nxf = c.normal.cross(res.force);
+      fi += res.force;
+      ti += li * nxf + res.couple;
+      force[j] -= res.force;
+      torque[j] += lj * nxf - res.couple;
+      ++st.contacts;
+      st.max_overlap_ratio = std::max(st.max_overlap_ratio, c.overlap / std::min(ri, r[j]));
+    }
+    force[i] += fi;
+    torque[i] += ti;
+  }
+  return st;
+}
+
 template <TangentialModel TM, RollingModel RM, TwistingModel WM>
 PassStats pair_pass(Particles& p, NeighbourList& list, const PassContext& ctx,
                     std::vector<std::vector<Vec3>>& force_buffer,
@@ -22,55 +76,52 @@ PassStats pair_pass(Particles& p, NeighbourList& list, const PassContext& ctx,
     const int t = omp_get_thread_num();
     Vec3* force = t == 0 ? p.force.data() : force_buffer[t].data();
     Vec3* torque = t == 0 ? p.torque.data() : torque_buffer[t].data();
-    const std::size_t i0 = n * t / nt, i1 = n * (t + 1) / nt;
-    const Vec3* x = p.position.data();
-    const Vec3* v = p.velocity.data();
-    const Vec3* w = p.spin.data();
-    const double* r = p.radius.data();
-    for (std::size_t i = i0; i < i1; ++i) {
-      const std::uint32_t k0 = list.row_start[i], k1 = list.row_start[i + 1];
-      if (k0 == k1) continue;
-      const Vec3 xi = x[i];
-      const double ri = r[i];
-      const PairParams* row_params = ctx.pair_table + p.material[i] * ctx.n_materials;
-      Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
-      for (std::uint32_t k = k0; k < k1; ++k) {
-        const std::uint32_t j = list.partner[k];
-        const Vec3 d = x[j] - xi;
-        const double dist2 = d.squaredNorm();
-        const double rsum = ri + r[j];
-        ContactHistory& h = list.history[k];
-        if (dist2 >= rsum * rsum) {
-          h = ContactHistory{};
-          continue;
-        }
-        const double dist = std::sqrt(dist2);
-        ContactKinematics c;
-        c.overlap = rsum - dist;
-        c.normal = d / dist;
-        // contact point halfway through the overlap: c = x_i + l_i n = x_j - l_j n
-        const double li = ri - 0.5 * c.overlap, lj = r[j] - 0.5 * c.overlap;
-        c.lever_i = li;
-        c.relative_velocity = v[j] - v[i] - (lj * w[j] + li * w[i]).cross(c.normal);
-        c.relative_spin = w[i] - w[j];
-        c.reduced_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-        c.reduced_inertia = 1.0 / (p.inv_inertia[i] + p.inv_inertia[j]);
-        c.effective_radius = li * lj / (li + lj);
-        const ContactResult res =
-            contact_kernel<TM, RM, WM>(row_params[p.material[j]], c, h, ctx.dt);
-        const Vec3 nxf = c.normal.cross(res.force);
-        fi += res.force;
-        ti += li * nxf + res.couple;
-        force[j] -= res.force;
-        torque[j] += lj * nxf - res.couple;
-        ++contacts;
-        max_ratio = std::max(max_ratio, c.overlap / std::min(ri, r[j]));
-      }
-      force[i] += fi;
-      torque[i] += ti;
-    }
+    const PassStats st =
+        pair_rows<TM, RM, WM>(p, list, ctx, n * t / nt, n * (t + 1) / nt, force, torque);
+    contacts += st.contacts;
+    max_ratio = std::max(max_ratio, st.max_overlap_ratio);
   }
   return {contacts, max_ratio};
+}
+
+// Candidates [k0, k1) of one wall's list; `flatten` as in pair_rows.
+template <TangentialModel TM, RollingModel RM, TwistingModel WM>
+[[gnu::flatten]] PassStats wall_rows(Particles& p, const Wall& wall, WallContactList& list,
+                                     const PassContext& ctx, std::size_t k0, std::size_t k1,
+                                     Vec3& fw, Vec3& tw) {
+  PassStats st;
+  const PairParams* wall_row = ctx.pair_table + wall.material;  // column of the wall material
+  for (std::size_t k = k0; k < k1; ++k) {
+    const std::uint32_t i = list.grain[k];
+    ContactHistory& h = list.history[k];
+    const SurfacePoint sp = wall.closest(p.position[i]);
+    const double ri = p.radius[i];
+    if (sp.distance >= ri) {
+      h = ContactHistory{};
+      continue;
+    }
+    ContactKinematics c;
+    c.overlap = ri - sp.distance;
+    c.normal = sp.normal;
+    const double li = ri - 0.5 * c.overlap;
+    c.lever_i = li;
+    const Vec3 contact_point = p.position[i] + li * c.normal;
+    c.relative_velocity =
+        wall.velocity_at(contact_point) - p.velocity[i] - li * p.spin[i].cross(c.normal);
+    c.relative_spin = p.spin[i] - wall.angular_velocity;
+    c.reduced_mass = p.mass[i];  // prescribed-motion wall: infinite mass
+    c.reduced_inertia = 1.0 / p.inv_inertia[i];
+    c.effective_radius = li;
+    const ContactResult res =
+        contact_kernel<TM, RM, WM>(wall_row[p.material[i] * ctx.n_materials], c, h, ctx.dt);
+    p.force[i] += res.force;
+    p.torque[i] += li * c.normal.cross(res.force) + res.couple;
+    fw -= res.force;
+    tw += (contact_point - wall.origin).cross(-res.force) - res.couple;
+    ++st.contacts;
+    st.max_overlap_ratio = std::max(st.max_overlap_ratio, c.overlap / ri);
+  }
+  return st;
 }
 
 template <TangentialModel TM, RollingModel RM, TwistingModel WM>
@@ -78,47 +129,19 @@ PassStats wall_pass(Particles& p, const Wall& wall, WallContactList& list, const
                     Vec3& wall_force, Vec3& wall_torque) {
   const std::size_t k_count = list.grain.size();
   const int nt = std::max(1, ctx.threads);
-  std::vector<Vec3> f_part(nt, Vec3::Zero()), t_part(nt, Vec3::Zero());
+  Vec3 f_part[64], t_part[64];  // per thread, summed in a fixed order
   std::int64_t contacts = 0;
   double max_ratio = 0;
-  const PairParams* wall_row = ctx.pair_table + wall.material;  // column of the wall material
 #pragma omp parallel num_threads(nt) reduction(+ : contacts) reduction(max : max_ratio)
   {
     const int t = omp_get_thread_num();
-    const std::size_t k0 = k_count * t / nt, k1 = k_count * (t + 1) / nt;
     Vec3 fw = Vec3::Zero(), tw = Vec3::Zero();
-    for (std::size_t k = k0; k < k1; ++k) {
-      const std::uint32_t i = list.grain[k];
-      ContactHistory& h = list.history[k];
-      const SurfacePoint sp = wall.closest(p.position[i]);
-      const double ri = p.radius[i];
-      if (sp.distance >= ri) {
-        h = ContactHistory{};
-        continue;
-      }
-      ContactKinematics c;
-      c.overlap = ri - sp.distance;
-      c.normal = sp.normal;
-      const double li = ri - 0.5 * c.overlap;
-      c.lever_i = li;
-      const Vec3 contact_point = p.position[i] + li * c.normal;
-      c.relative_velocity =
-          wall.velocity_at(contact_point) - p.velocity[i] - li * p.spin[i].cross(c.normal);
-      c.relative_spin = p.spin[i] - wall.angular_velocity;
-      c.reduced_mass = p.mass[i];  // prescribed-motion wall: infinite mass
-      c.reduced_inertia = 1.0 / p.inv_inertia[i];
-      c.effective_radius = li;
-      const ContactResult res = contact_kernel<TM, RM, WM>(
-          wall_row[p.material[i] * ctx.n_materials], c, h, ctx.dt);
-      p.force[i] += res.force;
-      p.torque[i] += li * c.normal.cross(res.force) + res.couple;
-      fw -= res.force;
-      tw += (contact_point - wall.origin).cross(-res.force) - res.couple;
-      ++contacts;
-      max_ratio = std::max(max_ratio, c.overlap / ri);
-    }
+    const PassStats st = wall_rows<TM, RM, WM>(p, wall, list, ctx, k_count * t / nt,
+                                               k_count * (t + 1) / nt, fw, tw);
     f_part[t] = fw;
     t_part[t] = tw;
+    contacts += st.contacts;
+    max_ratio = std::max(max_ratio, st.max_overlap_ratio);
   }
   for (int t = 0; t < nt; ++t) {  // fixed order: deterministic for a fixed thread count
     wall_force += f_part[t];

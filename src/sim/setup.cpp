@@ -171,7 +171,7 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
         settle.step();
         if (settle.step_index() % check_every == 0) {
           ke = settle.kinetic_energy() / bed.size();
-          if (progress) progress(settle.time(), ke, threshold);
+          if (progress) progress(settle.time(), settle.step_index(), ke, threshold);
           if (settle.time() > std::min(fall, 0.5 * s.bed.settle_time_max) && ke < threshold) break;
         }
       }

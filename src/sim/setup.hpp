@@ -12,8 +12,10 @@
 
 namespace regolith {
 
-// Called now and then while a bed settles: simulated time (s), kinetic energy per grain (J).
-using SettleProgress = std::function<void(double time, double ke_per_grain, double threshold)>;
+// Called now and then while a bed settles: simulated time (s), step, kinetic energy per grain (J)
+// and the threshold it must fall below (J).
+using SettleProgress =
+    std::function<void(double time, long long step, double ke_per_grain, double threshold)>;
 
 struct Setup {
   DerivedTimestep timestep;

@@ -20,7 +20,7 @@ Simulation::Simulation(Particles g, std::vector<Wall> w, std::vector<Material> m
       settings_(settings),
       materials_(std::move(materials)),
       pair_table_(resolve_pair_table(materials_, contact, overrides)) {
-  settings_.threads = std::max(1, settings_.threads);
+  settings_.threads = std::clamp(settings_.threads, 1, 64);  // 64: per-thread slots in the wall pass
   settings_.models = contact.models;
   neighbours_.configure(grains.radius, settings_.skin);
   force_buffer_.assign(settings_.threads, {});
