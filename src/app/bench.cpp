@@ -41,11 +41,13 @@ Scenario bench_scenario(std::size_t grains, const std::string& cache) {
   s.material_index["bench"] = 0;
   s.contact.k_n = 2.0e4;  // N/m
   s.contact.models.rolling = RollingModel::kSds;
-  s.timestep.dt = 1.5e-5;   // s, ~ t_c / 38
-  s.timestep.skin = 1e-3;   // m
+  s.timestep.dt = 1.5e-5;                                      // s, ~ t_c / 38
+  s.timestep.skin = 1e-3;                                      // m
   const double side = 0.20 * std::sqrt(double(grains) / 2e4);  // m: same bed height at any N
-  const Vec3 normals[] = {Vec3::UnitZ(), Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY()};
-  const Vec3 points[] = {Vec3::Zero(), Vec3::Zero(), Vec3(side, 0, 0), Vec3::Zero(), Vec3(0, side, 0)};
+  const Vec3 normals[] = {Vec3::UnitZ(), Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(),
+                          -Vec3::UnitY()};
+  const Vec3 points[] = {Vec3::Zero(), Vec3::Zero(), Vec3(side, 0, 0), Vec3::Zero(),
+                         Vec3(0, side, 0)};
   const char* names[] = {"floor", "x_lo", "x_hi", "y_lo", "y_hi"};
   for (int k = 0; k < 5; ++k) {
     Wall w;
@@ -106,7 +108,8 @@ int command_bench(const BenchOptions& o) {
               contacts / o.steps / n);
   std::printf("neighbour list entries per grain: %.2f (skin %.3g m)\n",
               double(sim.neighbours().pair_count()) / n, sim.settings().skin);
-  std::printf("neighbour rebuilds: %lld\n", static_cast<long long>(sim.neighbours().rebuilds - rebuilds0));
+  std::printf("neighbour rebuilds: %lld\n",
+              static_cast<long long>(sim.neighbours().rebuilds - rebuilds0));
   Profile& p = sim.profile();
   for (int k = 0; k < int(Stage::kCount); ++k)
     std::printf("  stage %-14s %8.3f s  %5.1f%%\n", std::string(kStageNames[k]).c_str(),

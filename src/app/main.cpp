@@ -11,7 +11,9 @@ int main(int argc, char** argv) {
 
   regolith::RunOptions run;
   auto* run_cmd = app.add_subcommand("run", "run a scenario; writes HDF5 + XDMF + CSV to --out");
-  run_cmd->add_option("scenario", run.scenario, "scenario TOML file")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("scenario", run.scenario, "scenario TOML file")
+      ->required()
+      ->check(CLI::ExistingFile);
   run_cmd->add_option("--out", run.out_dir, "output directory")->capture_default_str();
   run_cmd->add_option("--set", run.overrides, "override a scenario key: --set contact.k_n=1e5");
   run_cmd->add_option("--restart", run.restart, "continue from this checkpoint");
@@ -20,8 +22,11 @@ int main(int argc, char** argv) {
 
   std::string validate_scenario;
   std::vector<std::string> validate_overrides;
-  auto* val_cmd = app.add_subcommand("validate", "check a scenario and print the derived k_n and dt");
-  val_cmd->add_option("scenario", validate_scenario, "scenario TOML file")->required()->check(CLI::ExistingFile);
+  auto* val_cmd =
+      app.add_subcommand("validate", "check a scenario and print the derived k_n and dt");
+  val_cmd->add_option("scenario", validate_scenario, "scenario TOML file")
+      ->required()
+      ->check(CLI::ExistingFile);
   val_cmd->add_option("--set", validate_overrides, "override a scenario key");
 
   regolith::BenchOptions bench;
@@ -29,7 +34,8 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--grains", bench.grains, "number of grains")->capture_default_str();
   bench_cmd->add_option("--threads", bench.threads, "OpenMP threads")->capture_default_str();
   bench_cmd->add_option("--steps", bench.steps, "timed steps")->capture_default_str();
-  bench_cmd->add_option("--bed-cache", bench.bed_cache, "folder for the settled beds")->capture_default_str();
+  bench_cmd->add_option("--bed-cache", bench.bed_cache, "folder for the settled beds")
+      ->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
   try {

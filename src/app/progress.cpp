@@ -29,9 +29,11 @@ void ProgressLine::update(double t, long long step, std::size_t grains, const st
   last_percent_ = percent;
   const double sps = elapsed > 0 ? (step - start_step_) / elapsed : 0;
   const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0;
-  std::fprintf(stderr, "%s%s %3d%%  t = %.4g s  step %lld  %.0f steps/s  %.3g particle-steps/s  ETA %.0f s  %s%s",
-               tty_ ? "\r" : "", label_.c_str(), percent, t, step, sps, sps * grains, eta,
-               extra.c_str(), tty_ ? "\033[K" : "\n");
+  std::fprintf(
+      stderr,
+      "%s%s %3d%%  t = %.4g s  step %lld  %.0f steps/s  %.3g particle-steps/s  ETA %.0f s  %s%s",
+      tty_ ? "\r" : "", label_.c_str(), percent, t, step, sps, sps * grains, eta, extra.c_str(),
+      tty_ ? "\033[K" : "\n");
   std::fflush(stderr);
   printed_ = true;
 }

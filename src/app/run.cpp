@@ -61,7 +61,8 @@ std::vector<TimeSeriesColumn> columns_for(const Simulation& sim,
                  "depth of the grain's lowest point below the undisturbed bed surface"});
     c.push_back({"probe_position/" + p.name, "m", 3, "centre of the grain"});
     c.push_back({"probe_velocity/" + p.name, "m/s", 3, "velocity of the grain"});
-    c.push_back({"probe_contact_force/" + p.name, "N", 3, "contact force on the grain (no gravity)"});
+    c.push_back(
+        {"probe_contact_force/" + p.name, "N", 3, "contact force on the grain (no gravity)"});
   }
   return c;
 }
@@ -96,9 +97,9 @@ int command_validate(const std::string& file, const std::vector<std::string>& ov
   const Scenario s = load_scenario(file, overrides);
   const Particles masses = grain_masses(s);
   const DerivedTimestep d = derive_timestep(s, masses);
-  std::cout << "scenario " << s.path.string() << " is valid: '" << s.name << "', "
-            << masses.size() << " grains, " << s.walls.size() << " walls, "
-            << s.materials.size() << " materials, duration " << s.duration << " s\n"
+  std::cout << "scenario " << s.path.string() << " is valid: '" << s.name << "', " << masses.size()
+            << " grains, " << s.walls.size() << " walls, " << s.materials.size()
+            << " materials, duration " << s.duration << " s\n"
             << describe(d, s);
   return 0;
 }
@@ -132,19 +133,20 @@ int command_run(const RunOptions& o) {
   if (!o.restart.empty()) {
     const CheckpointState c = read_checkpoint(o.restart);
     if (c.threads != threads)
-      std::cerr << "warning: the checkpoint was written with " << c.threads
-                << " thread(s); with " << threads << " the restart is not bit-identical\n";
+      std::cerr << "warning: the checkpoint was written with " << c.threads << " thread(s); with "
+                << threads << " the restart is not bit-identical\n";
     sim.restore(c);
     stem += "_from_step_" + std::to_string(c.step);
   }
   std::ostringstream header;
-  header << "# resolved scenario of regolith run '" << s.name << "'\n# derived: k_n = "
-         << setup.timestep.k_n << " N/m, dt = " << setup.timestep.dt << " s, skin = "
-         << setup.timestep.skin << " m\n"
+  header << "# resolved scenario of regolith run '" << s.name
+         << "'\n# derived: k_n = " << setup.timestep.k_n << " N/m, dt = " << setup.timestep.dt
+         << " s, skin = " << setup.timestep.skin << " m\n"
          << s.resolved_toml << "\n";
   std::vector<std::string> material_names;
   for (const Material& m : s.materials) material_names.push_back(m.name);
-  RunOutput out(o.out_dir, stem, header.str(), material_names, sim.grains, columns_for(sim, probes));
+  RunOutput out(o.out_dir, stem, header.str(), material_names, sim.grains,
+                columns_for(sim, probes));
 
   const double dt = sim.settings().dt;
   const std::int64_t total_steps = std::llround(s.duration / dt);
@@ -178,7 +180,8 @@ int command_run(const RunOptions& o) {
     return 3;
   }
   line.finish();
-  if (sim.step_index() % snap_every != 0) out.write_snapshot(sim.time(), sim.step_index(), sim.grains);
+  if (sim.step_index() % snap_every != 0)
+    out.write_snapshot(sim.time(), sim.step_index(), sim.grains);
   if (sim.step_index() % row_every != 0)
     out.append_row(sim.time(), sim.step_index(), row_for(sim, probes));
   write_checkpoint(ckpt_path, sim.checkpoint(s.resolved_toml));
@@ -186,8 +189,7 @@ int command_run(const RunOptions& o) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double steps = double(sim.step_index() - first);
   std::cerr << "regolith: " << steps << " steps of " << sim.grains.size() << " grains in " << wall
-            << " s: " << steps * sim.grains.size() / std::max(wall, 1e-9)
-            << " particle-steps/s\n";
+            << " s: " << steps * sim.grains.size() / std::max(wall, 1e-9) << " particle-steps/s\n";
   for (const auto& p : probes) {
     std::cerr << "regolith: final penetration depth of '" << p.name << "' = "
               << p.surface_z - (sim.grains.position[p.slot].z() - sim.grains.radius[p.slot])

@@ -15,7 +15,9 @@ inline constexpr std::array<std::string_view, static_cast<int>(Stage::kCount)> k
 class Profile {
  public:
   using Clock = std::chrono::steady_clock;
-  void add(Stage s, Clock::duration d) { seconds_[static_cast<int>(s)] += std::chrono::duration<double>(d).count(); }
+  void add(Stage s, Clock::duration d) {
+    seconds_[static_cast<int>(s)] += std::chrono::duration<double>(d).count();
+  }
   double seconds(Stage s) const { return seconds_[static_cast<int>(s)]; }
   double total() const {
     double t = 0;

@@ -10,17 +10,23 @@ namespace regolith {
 
 double SizeDistribution::smallest() const {
   switch (kind) {
-    case Kind::kMono: return radius;
-    case Kind::kNormal: return mean - cutoff_sigmas * sigma;
-    default: return r_min;
+    case Kind::kMono:
+      return radius;
+    case Kind::kNormal:
+      return mean - cutoff_sigmas * sigma;
+    default:
+      return r_min;
   }
 }
 
 double SizeDistribution::largest() const {
   switch (kind) {
-    case Kind::kMono: return radius;
-    case Kind::kNormal: return mean + cutoff_sigmas * sigma;
-    default: return r_max;
+    case Kind::kMono:
+      return radius;
+    case Kind::kNormal:
+      return mean + cutoff_sigmas * sigma;
+    default:
+      return r_max;
   }
 }
 
@@ -89,9 +95,11 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
         for (int i = 0; i < nx; ++i)
           for (const Vec3& b : basis) {
             const Vec3 x = lo + Vec3::Constant(r_max) + a * (Vec3(i, j, k) + b);
-            if ((x - lo).minCoeff() < r_max - 1e-12 || (hi - x).minCoeff() < r_max - 1e-12) continue;
+            if ((x - lo).minCoeff() < r_max - 1e-12 || (hi - x).minCoeff() < r_max - 1e-12)
+              continue;
             if (region.kind == BedRegion::Kind::kCylinder) {
-              const double rho = std::hypot(x.x() - region.base_center.x(), x.y() - region.base_center.y());
+              const double rho =
+                  std::hypot(x.x() - region.base_center.x(), x.y() - region.base_center.y());
               if (rho > region.radius - r_max) continue;
             }
             sites.push_back(x);

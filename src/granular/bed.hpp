@@ -13,12 +13,13 @@ namespace regolith {
 
 struct SizeDistribution {
   enum class Kind { kMono, kUniform, kNormal, kPowerLaw } kind = Kind::kMono;
-  double radius = 0;         // m (mono)
-  double mean = 0;           // m (normal)
-  double sigma = 0;          // m (normal)
-  double cutoff_sigmas = 1;  // normal: radii outside mean +- cutoff*sigma are redrawn (thesis 2.3.3)
+  double radius = 0;  // m (mono)
+  double mean = 0;    // m (normal)
+  double sigma = 0;   // m (normal)
+  double cutoff_sigmas =
+      1;  // normal: radii outside mean +- cutoff*sigma are redrawn (thesis 2.3.3)
   double r_min = 0, r_max = 0;  // m (uniform, power_law)
-  double index = -2.5;       // power law: dN/dR ~ R^index between r_min and r_max (thesis 3.5.1)
+  double index = -2.5;          // power law: dN/dR ~ R^index between r_min and r_max (thesis 3.5.1)
   double smallest() const;
   double largest() const;
 };
@@ -36,7 +37,8 @@ std::vector<double> draw_radii(const SizeDistribution& d, std::size_t count, std
 
 // Places grains of the given radii on a jittered face-centred cubic lattice filling the region
 // from the bottom up, so that no two overlap: nearest sites are the largest diameter times
-// (1 + gap) apart, and each grain is jittered within its free play. Throws InputError if the region cannot hold them (names `region_key`).
+// (1 + gap) apart, and each grain is jittered within its free play. Throws InputError if the region
+// cannot hold them (names `region_key`).
 void place_grains(const std::vector<double>& radii, const BedRegion& region, double gap,
                   double density, std::uint16_t material, std::int64_t first_id,
                   std::mt19937_64& rng, Particles& out, const std::string& file,

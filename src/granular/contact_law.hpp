@@ -32,17 +32,17 @@ struct ContactHistory {
 // stored as C / sqrt(reduced mass) because the reduced mass differs from contact to contact:
 //   C = -2 ln(eps) sqrt(k mu / (pi^2 + ln^2 eps))       (Schwartz et al. 2012, Eq. 6 and 7)
 struct PairParams {
-  double k_n = 0;            // N/m, normal spring
-  double k_t = 0;            // N/m, tangential spring
-  double damp_n = 0;         // C_n / sqrt(mu), sqrt(N/m)
-  double damp_t = 0;         // C_t / sqrt(mu)
-  double mu_s = 0;           // static (Coulomb) friction
-  double mu_r = 0;           // rolling friction
-  double mu_t = 0;           // twisting friction
-  double k_r = 0;            // N/m, rolling spring (sds)
-  double damp_r = 0;         // C_r / sqrt(mu) (sds)
-  double k_tw = 0;           // N/m, twisting spring per unit R_eff^2 (sds): torque = k_tw R^2 theta
-  double damp_tw = 0;        // C_tw / sqrt(mu) per unit R_eff^2 (sds)
+  double k_n = 0;      // N/m, normal spring
+  double k_t = 0;      // N/m, tangential spring
+  double damp_n = 0;   // C_n / sqrt(mu), sqrt(N/m)
+  double damp_t = 0;   // C_t / sqrt(mu)
+  double mu_s = 0;     // static (Coulomb) friction
+  double mu_r = 0;     // rolling friction
+  double mu_t = 0;     // twisting friction
+  double k_r = 0;      // N/m, rolling spring (sds)
+  double damp_r = 0;   // C_r / sqrt(mu) (sds)
+  double k_tw = 0;     // N/m, twisting spring per unit R_eff^2 (sds): torque = k_tw R^2 theta
+  double damp_tw = 0;  // C_tw / sqrt(mu) per unit R_eff^2 (sds)
 };
 
 // Damping coefficient per sqrt(reduced mass) for a spring k and restitution eps in (0,1].
@@ -71,8 +71,8 @@ struct ContactKinematics {
 };
 
 struct ContactResult {
-  Vec3 force;        // N, on i at the contact point (-force on j)
-  Vec3 couple;       // N m, pure couple on i from rolling and twisting (-couple on j)
+  Vec3 force;           // N, on i at the contact point (-force on j)
+  Vec3 couple;          // N m, pure couple on i from rolling and twisting (-couple on j)
   double normal_force;  // N, signed magnitude of the normal force (positive = repulsive)
 };
 

@@ -11,23 +11,23 @@ namespace regolith {
 
 struct Material {
   std::string name;
-  double density = 2500.0;                 // kg/m^3
-  double restitution_normal = 0.5;         // eps_n in (0,1]
-  double restitution_tangential = 0.5;     // eps_t in (0,1]
-  double friction_static = 0.5;            // mu_s >= 0
-  double friction_rolling = 0.0;           // mu_r >= 0
-  double friction_twisting = 0.0;          // mu_t >= 0
-  double restitution_rolling = 0.5;        // damping of the sds rolling spring, (0,1]
-  double restitution_twisting = 0.5;       // damping of the sds twisting spring, (0,1]
+  double density = 2500.0;              // kg/m^3
+  double restitution_normal = 0.5;      // eps_n in (0,1]
+  double restitution_tangential = 0.5;  // eps_t in (0,1]
+  double friction_static = 0.5;         // mu_s >= 0
+  double friction_rolling = 0.0;        // mu_r >= 0
+  double friction_twisting = 0.0;       // mu_t >= 0
+  double restitution_rolling = 0.5;     // damping of the sds rolling spring, (0,1]
+  double restitution_twisting = 0.5;    // damping of the sds twisting spring, (0,1]
 };
 
 // Global stiffness choices ([contact] table of a scenario).
 struct ContactSettings {
   ContactModelChoice models;
-  double k_n = 0;                 // N/m; 0 = derive from Eq. 1.13/1.14 (see sim/timestep.hpp)
+  double k_n = 0;                   // N/m; 0 = derive from Eq. 1.13/1.14 (see sim/timestep.hpp)
   double k_t_over_k_n = 2.0 / 7.0;  // thesis Sec. 1.3: k_t ~ 2/7 k_n
-  double k_r_over_k_t = 1.0;      // sds rolling spring relative to k_t
-  double k_tw_over_k_t = 1.0;     // sds twisting spring relative to k_t (per R_eff^2)
+  double k_r_over_k_t = 1.0;        // sds rolling spring relative to k_t
+  double k_tw_over_k_t = 1.0;       // sds twisting spring relative to k_t (per R_eff^2)
 };
 
 // An explicit override for one material pair ([[contact.pair]] in a scenario).

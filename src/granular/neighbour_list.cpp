@@ -8,8 +8,7 @@
 
 namespace regolith {
 
-void NeighbourList::configure(const std::vector<double>& radius, double skin,
-                              double large_factor) {
+void NeighbourList::configure(const std::vector<double>& radius, double skin, double large_factor) {
   skin_ = skin;
   const std::size_t n = radius.size();
   large_.assign(n, 0);
@@ -84,7 +83,8 @@ void NeighbourList::rebuild(const Particles& p, int threads) {
   const double max_cells = 8.0 * static_cast<double>(n_grid) + 1000.0;
   for (;;) {
     const Vec3 ext = (hi - lo) / g.cell;
-    const double cells = (std::floor(ext.x()) + 1) * (std::floor(ext.y()) + 1) * (std::floor(ext.z()) + 1);
+    const double cells =
+        (std::floor(ext.x()) + 1) * (std::floor(ext.y()) + 1) * (std::floor(ext.z()) + 1);
     if (cells <= max_cells) break;
     g.cell *= 1.5;
   }

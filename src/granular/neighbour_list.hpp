@@ -42,8 +42,8 @@ class NeighbourList {
 
  private:
   double skin_ = 0;
-  double grid_radius_ = 0;                 // m, largest radius of a grid grain
-  std::vector<std::uint8_t> large_;        // (n) 1 for large grains
+  double grid_radius_ = 0;           // m, largest radius of a grid grain
+  std::vector<std::uint8_t> large_;  // (n) 1 for large grains
   std::vector<std::uint32_t> large_slots_;
   // scratch kept between rebuilds to avoid reallocations
   std::vector<std::uint32_t> cell_start_, cell_grains_, grain_cell_;

@@ -17,10 +17,10 @@ struct Particles {
   std::vector<Vec3> force;     // N, from the last force pass
   std::vector<Vec3> torque;    // N m, about the grain centre, from the last force pass
   // per-grain constants
-  std::vector<double> radius;        // m
-  std::vector<double> mass;          // kg
-  std::vector<double> inv_mass;      // 1/kg
-  std::vector<double> inv_inertia;   // 1/(kg m^2), solid sphere I = 2/5 m r^2
+  std::vector<double> radius;       // m
+  std::vector<double> mass;         // kg
+  std::vector<double> inv_mass;     // 1/kg
+  std::vector<double> inv_inertia;  // 1/(kg m^2), solid sphere I = 2/5 m r^2
   std::vector<std::uint16_t> material;
   std::vector<std::int64_t> id;
 

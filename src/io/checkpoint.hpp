@@ -15,7 +15,7 @@
 namespace regolith {
 
 struct CheckpointState {
-  double time = 0;            // s
+  double time = 0;  // s
   std::int64_t step = 0;
   std::string scenario_toml;  // the resolved scenario the state belongs to
   int threads = 1;            // thread count the run used (bit identity needs the same)
@@ -23,12 +23,12 @@ struct CheckpointState {
   Particles particles;  // every field, including force and torque of the last force pass
 
   // Neighbour list with contact history: CSR rows by owner grain.
-  double skin = 0;                          // m
-  double last_rebuild_time = 0;             // s, walls' reference for the skin criterion
-  std::vector<Vec3> reference_position;     // (n,3) m, positions at the last rebuild
-  std::vector<std::uint32_t> row_start;     // (n+1)
-  std::vector<std::uint32_t> partner;       // (pairs)
-  std::vector<ContactHistory> history;      // (pairs)
+  double skin = 0;                       // m
+  double last_rebuild_time = 0;          // s, walls' reference for the skin criterion
+  std::vector<Vec3> reference_position;  // (n,3) m, positions at the last rebuild
+  std::vector<std::uint32_t> row_start;  // (n+1)
+  std::vector<std::uint32_t> partner;    // (pairs)
+  std::vector<ContactHistory> history;   // (pairs)
 
   // Grain-wall candidate lists with their history, one per wall.
   struct WallContacts {

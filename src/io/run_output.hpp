@@ -29,8 +29,9 @@ class RunOutput {
   // The grains' constant fields (id, radius, material) are taken from `grains` now; every later
   // snapshot must have the same number of grains.
   RunOutput(const std::filesystem::path& dir, const std::string& stem,
-            const std::string& resolved_scenario_toml, const std::vector<std::string>& material_names,
-            const Particles& grains, std::vector<TimeSeriesColumn> columns);
+            const std::string& resolved_scenario_toml,
+            const std::vector<std::string>& material_names, const Particles& grains,
+            std::vector<TimeSeriesColumn> columns);
   ~RunOutput();
   RunOutput(const RunOutput&) = delete;
   RunOutput& operator=(const RunOutput&) = delete;

@@ -50,7 +50,8 @@ Material read_material(TableReader t, const std::string& name,
   m.name = name;
   if (t.has("preset")) {
     const std::string preset = t.string("preset");
-    const auto file = find_asset(std::filesystem::path("materials") / (preset + ".toml"), scenario_dir);
+    const auto file =
+        find_asset(std::filesystem::path("materials") / (preset + ".toml"), scenario_dir);
     if (file.empty())
       throw InputError(t.file(), t.full("preset"), preset,
                        "no such preset in assets/materials (glass_beads, moderate, gravel, "
@@ -162,7 +163,8 @@ Wall read_wall(TableReader t, const Scenario& s, std::size_t index) {
     w.origin0 = t.vec3("center");
     w.frame0 = frame_from_axis(unit(t, "normal", Vec3::UnitZ()), t.vec3("u_axis", Vec3::UnitX()));
     const std::vector<double> h = t.numbers("half_size");
-    t.require(h.size() == 2 && h[0] > 0 && h[1] > 0, "half_size", "must be [a, b] with a, b > 0 (m)");
+    t.require(h.size() == 2 && h[0] > 0 && h[1] > 0, "half_size",
+              "must be [a, b] with a, b > 0 (m)");
     w.half_length_1 = h[0];
     w.half_length_2 = h[1];
   } else if (type == "disk") {
@@ -187,8 +189,9 @@ Wall read_wall(TableReader t, const Scenario& s, std::size_t index) {
     w.shell_radius = positive("radius");
     w.side = read_side(t);
   } else {
-    t.require(false, "type",
-              "must be one of \"plane\", \"rectangle\", \"disk\", \"cylinder\", \"cone\", \"shell\"");
+    t.require(
+        false, "type",
+        "must be one of \"plane\", \"rectangle\", \"disk\", \"cylinder\", \"cone\", \"shell\"");
   }
   if (t.has_table("motion")) w.motion = read_motion(t.table("motion"));
   if (w.shape == WallShape::kPlane && w.motion.kind == MotionKind::kRotation)
@@ -209,7 +212,8 @@ SizeDistribution read_size(TableReader t) {
     d.kind = SizeDistribution::Kind::kMono;
     d.radius = radius("radius");
   } else if (type == "uniform" || type == "power_law") {
-    d.kind = type == "uniform" ? SizeDistribution::Kind::kUniform : SizeDistribution::Kind::kPowerLaw;
+    d.kind =
+        type == "uniform" ? SizeDistribution::Kind::kUniform : SizeDistribution::Kind::kPowerLaw;
     d.r_min = radius("r_min");
     d.r_max = radius("r_max");
     t.require(d.r_max >= d.r_min, "r_max", "must be >= r_min");
@@ -265,7 +269,8 @@ std::filesystem::path find_asset(const std::filesystem::path& relative,
   return {};
 }
 
-Scenario load_scenario(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+Scenario load_scenario(const std::filesystem::path& path,
+                       const std::vector<std::string>& overrides) {
   Scenario s;
   s.path = path;
   const std::string file = path.string();
@@ -307,7 +312,8 @@ Scenario load_scenario(const std::filesystem::path& path, const std::vector<std:
   if (top.has("contact")) {
     TableReader t = top.table("contact");
     ContactSettings& c = s.contact;
-    if (t.number_or_auto("k_n", c.k_n)) t.require(c.k_n > 0, "k_n", "must be > 0 (N/m) or \"auto\"");
+    if (t.number_or_auto("k_n", c.k_n))
+      t.require(c.k_n > 0, "k_n", "must be > 0 (N/m) or \"auto\"");
     c.k_t_over_k_n = t.number("k_t_over_k_n", c.k_t_over_k_n);
     t.require(c.k_t_over_k_n > 0, "k_t_over_k_n", "must be > 0");
     c.k_r_over_k_t = t.number("k_r_over_k_t", c.k_r_over_k_t);
@@ -317,8 +323,8 @@ Scenario load_scenario(const std::filesystem::path& path, const std::vector<std:
     auto model = [&](const char* stage, const char* fallback) {
       const std::string name = t.string(stage, fallback);
       const int v = find_sub_model(stage, name);
-      t.require(v >= 0, stage, "unknown " + std::string(stage) + " model (known: " +
-                                   sub_model_names(stage) + ")");
+      t.require(v >= 0, stage,
+                "unknown " + std::string(stage) + " model (known: " + sub_model_names(stage) + ")");
       return v;
     };
     const std::string normal = t.string("normal", "hooke");

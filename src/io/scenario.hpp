@@ -31,50 +31,50 @@ struct BedSpec {
   std::uint16_t material = 0;
   SizeDistribution size;
   BedRegion region;
-  double gap = 0.05;                // lattice spacing = largest diameter * (1 + gap)
-  double settle_time_max = 2.0;     // s
-  double settle_ke_per_grain = 0;   // J; 0 = 1e-4 m g r of a mean grain (speeds ~ 1 cm/s)
+  double gap = 0.05;                   // lattice spacing = largest diameter * (1 + gap)
+  double settle_time_max = 2.0;        // s
+  double settle_ke_per_grain = 0;      // J; 0 = 1e-4 m g r of a mean grain (speeds ~ 1 cm/s)
   std::optional<Vec3> settle_gravity;  // m/s^2, default: the scenario's gravity
   // Settling may use a softer spring (k_n * factor) with a step longer by 1/sqrt(factor), so
   // the same steps resolve a contact; the settled bed then relaxes a little under the real k_n.
   double settle_stiffness_factor = 1.0;
-  std::string save;                 // path of the settled-bed checkpoint, reused if it matches
+  std::string save;  // path of the settled-bed checkpoint, reused if it matches
   std::uint64_t seed = 1;
 };
 
 struct TimestepSpec {
-  double dt = 0;                // s; 0 = derived
-  double steps_per_contact = 30;  // Eq. 2.1 and Sec. 2.3.3: a contact resolved by >= 30 steps
+  double dt = 0;                      // s; 0 = derived
+  double steps_per_contact = 30;      // Eq. 2.1 and Sec. 2.3.3: a contact resolved by >= 30 steps
   double min_steps_per_contact = 10;  // below this a run is refused
-  double v_max = 0;             // m/s, expected largest impact speed (Eq. 1.13)
-  double overlap_max = 0.01;    // allowed overlap / smallest radius (Sec. 1.3: 1%)
-  double bed_height = 0;        // m, for Eq. 1.14; 0 = from the bed
-  double packing_fraction = 0.6;  // phi of Eq. 1.14
-  double skin = 0;              // m; 0 = 0.2 * median grain radius
+  double v_max = 0;                   // m/s, expected largest impact speed (Eq. 1.13)
+  double overlap_max = 0.01;          // allowed overlap / smallest radius (Sec. 1.3: 1%)
+  double bed_height = 0;              // m, for Eq. 1.14; 0 = from the bed
+  double packing_fraction = 0.6;      // phi of Eq. 1.14
+  double skin = 0;                    // m; 0 = 0.2 * median grain radius
 };
 
 struct OutputSpec {
-  double snapshot_interval = 0;     // s; 0 = 50 snapshots over the run
-  double timeseries_interval = 0;   // s; 0 = 1000 rows over the run
-  double checkpoint_interval = 0;   // s of simulated time; 0 = 10 checkpoints over the run
-  double progress_interval = 2.0;   // s of wall time between progress lines on a terminal
+  double snapshot_interval = 0;    // s; 0 = 50 snapshots over the run
+  double timeseries_interval = 0;  // s; 0 = 1000 rows over the run
+  double checkpoint_interval = 0;  // s of simulated time; 0 = 10 checkpoints over the run
+  double progress_interval = 2.0;  // s of wall time between progress lines on a terminal
 };
 
 struct ProbeSpec {
-  std::string type;   // "penetration"
-  std::string grain;  // name of a [[grains.list]] entry
+  std::string type;          // "penetration"
+  std::string grain;         // name of a [[grains.list]] entry
   double column_radius = 0;  // m, bed surface measured within this distance of the grain's axis
 };
 
 struct Scenario {
   std::filesystem::path path;
   std::string name;
-  std::string resolved_toml;  // after --set overrides
-  double duration = 0;        // s
+  std::string resolved_toml;    // after --set overrides
+  double duration = 0;          // s
   Vec3 gravity = Vec3::Zero();  // m/s^2
   int threads = 1;
-  double max_overlap_ratio = 0.1;       // a run stops when an overlap exceeds this / radius
-  double max_initial_overlap = 0.01;    // initial overlaps above this / radius are refused
+  double max_overlap_ratio = 0.1;     // a run stops when an overlap exceeds this / radius
+  double max_initial_overlap = 0.01;  // initial overlaps above this / radius are refused
 
   std::vector<Material> materials;
   std::map<std::string, std::uint16_t> material_index;
@@ -93,7 +93,8 @@ struct Scenario {
 
 // Reads and validates a scenario; `overrides` are "key=value" strings from --set.
 // Throws InputError naming the file, key and value.
-Scenario load_scenario(const std::filesystem::path& path, const std::vector<std::string>& overrides);
+Scenario load_scenario(const std::filesystem::path& path,
+                       const std::vector<std::string>& overrides);
 
 // Where material presets live: the scenario's folder, then the installed/source assets folder.
 std::filesystem::path find_asset(const std::filesystem::path& relative,

@@ -14,7 +14,9 @@ const toml::node* TableReader::get(const std::string& key) const {
   return table_.get(key);
 }
 
-bool TableReader::has(const std::string& key) const { return table_.contains(key); }
+bool TableReader::has(const std::string& key) const {
+  return table_.contains(key);
+}
 
 std::string TableReader::value_text(const std::string& key) const {
   const toml::node* n = table_.get(key);

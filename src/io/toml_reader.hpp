@@ -2,11 +2,11 @@
 // error names the file, the full key and the value.
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <set>
 #include <string>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "core/types.hpp"
 
@@ -41,7 +41,9 @@ class TableReader {
   void finish() const;
 
   const std::string& file() const { return file_; }
-  std::string full(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  std::string full(const std::string& key) const {
+    return prefix_.empty() ? key : prefix_ + "." + key;
+  }
   std::string value_text(const std::string& key) const;
 
  private:

@@ -10,7 +10,8 @@ namespace regolith {
 namespace {
 
 // The rows [i0, i1) of the neighbour list. `flatten` makes GCC inline the kernel and Eigen's
-// small-vector loops into this one loop body (measured on the 2e4-grain bench: 3.1e6 -> 5.7e6 particle-steps/s on one thread).
+// small-vector loops into this one loop body (measured on the 2e4-grain bench: 3.1e6 -> 5.7e6
+// particle-steps/s on one thread).
 template <TangentialModel TM, RollingModel RM, TwistingModel WM>
 [[gnu::flatten]] PassStats pair_rows(Particles& p, NeighbourList& list, const PassContext& ctx,
                                      std::size_t i0, std::size_t i1, Vec3* force, Vec3* torque) {
@@ -136,8 +137,8 @@ PassStats wall_pass(Particles& p, const Wall& wall, WallContactList& list, const
   {
     const int t = omp_get_thread_num();
     Vec3 fw = Vec3::Zero(), tw = Vec3::Zero();
-    const PassStats st = wall_rows<TM, RM, WM>(p, wall, list, ctx, k_count * t / nt,
-                                               k_count * (t + 1) / nt, fw, tw);
+    const PassStats st =
+        wall_rows<TM, RM, WM>(p, wall, list, ctx, k_count * t / nt, k_count * (t + 1) / nt, fw, tw);
     f_part[t] = fw;
     t_part[t] = tw;
     contacts += st.contacts;
@@ -151,31 +152,30 @@ PassStats wall_pass(Particles& p, const Wall& wall, WallContactList& list, const
 }
 
 // The dispatch table: [tangential][rolling][twisting], written out as a literal.
-#define REGOLITH_TABLE(Fn)                                                                    \
-  {                                                                                           \
-    {{Fn<TangentialModel::kNone, RollingModel::kNone, TwistingModel::kNone>,                  \
-      Fn<TangentialModel::kNone, RollingModel::kNone, TwistingModel::kSds>,                   \
-      Fn<TangentialModel::kNone, RollingModel::kNone, TwistingModel::kKinetic>},              \
-     {Fn<TangentialModel::kNone, RollingModel::kSds, TwistingModel::kNone>,                   \
-      Fn<TangentialModel::kNone, RollingModel::kSds, TwistingModel::kSds>,                    \
-      Fn<TangentialModel::kNone, RollingModel::kSds, TwistingModel::kKinetic>},               \
-     {Fn<TangentialModel::kNone, RollingModel::kKinetic, TwistingModel::kNone>,               \
-      Fn<TangentialModel::kNone, RollingModel::kKinetic, TwistingModel::kSds>,                \
-      Fn<TangentialModel::kNone, RollingModel::kKinetic, TwistingModel::kKinetic>}},          \
-    {                                                                                         \
-      {Fn<TangentialModel::kLinearHistory, RollingModel::kNone, TwistingModel::kNone>,        \
-       Fn<TangentialModel::kLinearHistory, RollingModel::kNone, TwistingModel::kSds>,         \
-       Fn<TangentialModel::kLinearHistory, RollingModel::kNone, TwistingModel::kKinetic>},    \
-          {Fn<TangentialModel::kLinearHistory, RollingModel::kSds, TwistingModel::kNone>,     \
-           Fn<TangentialModel::kLinearHistory, RollingModel::kSds, TwistingModel::kSds>,      \
-           Fn<TangentialModel::kLinearHistory, RollingModel::kSds, TwistingModel::kKinetic>}, \
-      {                                                                                       \
-        Fn<TangentialModel::kLinearHistory, RollingModel::kKinetic, TwistingModel::kNone>,    \
-            Fn<TangentialModel::kLinearHistory, RollingModel::kKinetic, TwistingModel::kSds>, \
-            Fn<TangentialModel::kLinearHistory, RollingModel::kKinetic,                       \
-               TwistingModel::kKinetic>                                                       \
-      }                                                                                       \
-    }                                                                                         \
+#define REGOLITH_TABLE(Fn)                                                                       \
+  {                                                                                              \
+    {{Fn<TangentialModel::kNone, RollingModel::kNone, TwistingModel::kNone>,                     \
+      Fn<TangentialModel::kNone, RollingModel::kNone, TwistingModel::kSds>,                      \
+      Fn<TangentialModel::kNone, RollingModel::kNone, TwistingModel::kKinetic>},                 \
+     {Fn<TangentialModel::kNone, RollingModel::kSds, TwistingModel::kNone>,                      \
+      Fn<TangentialModel::kNone, RollingModel::kSds, TwistingModel::kSds>,                       \
+      Fn<TangentialModel::kNone, RollingModel::kSds, TwistingModel::kKinetic>},                  \
+     {Fn<TangentialModel::kNone, RollingModel::kKinetic, TwistingModel::kNone>,                  \
+      Fn<TangentialModel::kNone, RollingModel::kKinetic, TwistingModel::kSds>,                   \
+      Fn<TangentialModel::kNone, RollingModel::kKinetic, TwistingModel::kKinetic>}},             \
+    {                                                                                            \
+      {Fn<TangentialModel::kLinearHistory, RollingModel::kNone, TwistingModel::kNone>,           \
+       Fn<TangentialModel::kLinearHistory, RollingModel::kNone, TwistingModel::kSds>,            \
+       Fn<TangentialModel::kLinearHistory, RollingModel::kNone, TwistingModel::kKinetic>},       \
+          {Fn<TangentialModel::kLinearHistory, RollingModel::kSds, TwistingModel::kNone>,        \
+           Fn<TangentialModel::kLinearHistory, RollingModel::kSds, TwistingModel::kSds>,         \
+           Fn<TangentialModel::kLinearHistory, RollingModel::kSds, TwistingModel::kKinetic>},    \
+      {                                                                                          \
+        Fn<TangentialModel::kLinearHistory, RollingModel::kKinetic, TwistingModel::kNone>,       \
+            Fn<TangentialModel::kLinearHistory, RollingModel::kKinetic, TwistingModel::kSds>,    \
+            Fn<TangentialModel::kLinearHistory, RollingModel::kKinetic, TwistingModel::kKinetic> \
+      }                                                                                          \
+    }                                                                                            \
   }
 
 const PairPass kPairPasses[2][3][3] = REGOLITH_TABLE(pair_pass);

@@ -29,11 +29,12 @@ std::string bed_fingerprint(const Scenario& s, const DerivedTimestep& d) {
   f << "bed v1 count=" << s.bed.count << " seed=" << s.bed.seed << " gap=" << s.bed.gap
     << " size=" << int(s.bed.size.kind) << "," << s.bed.size.radius << "," << s.bed.size.mean << ","
     << s.bed.size.sigma << "," << s.bed.size.cutoff_sigmas << "," << s.bed.size.r_min << ","
-    << s.bed.size.r_max << "," << s.bed.size.index << " region=" << int(s.bed.region.kind)
-    << "," << s.bed.region.lo.transpose() << "," << s.bed.region.hi.transpose() << ","
+    << s.bed.size.r_max << "," << s.bed.size.index << " region=" << int(s.bed.region.kind) << ","
+    << s.bed.region.lo.transpose() << "," << s.bed.region.hi.transpose() << ","
     << s.bed.region.base_center.transpose() << "," << s.bed.region.radius << ","
     << s.bed.region.height << " settle=" << s.bed.settle_time_max << ","
-    << s.bed.settle_ke_per_grain << "," << s.bed.settle_stiffness_factor << " k_n=" << d.k_n << " dt=" << d.dt << " skin=" << d.skin;
+    << s.bed.settle_ke_per_grain << "," << s.bed.settle_stiffness_factor << " k_n=" << d.k_n
+    << " dt=" << d.dt << " skin=" << d.skin;
   const Material& m = s.materials[s.bed.material];
   f << " material=" << m.density << "," << m.restitution_normal << "," << m.restitution_tangential
     << "," << m.friction_static << "," << m.friction_rolling << "," << m.friction_twisting;
@@ -73,7 +74,8 @@ Particles grain_masses(const Scenario& s) {
   if (s.bed.enabled) {
     const double rho = s.materials[s.bed.material].density;
     std::int64_t id = static_cast<std::int64_t>(p.size());
-    for (double r : bed_radii(s)) p.add(id++, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), r, rho, s.bed.material);
+    for (double r : bed_radii(s))
+      p.add(id++, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), r, rho, s.bed.material);
   }
   for (const GrainSpec& g : s.grains)
     p.add(static_cast<std::int64_t>(p.size()), g.position, g.velocity, g.spin, g.radius,
@@ -161,9 +163,10 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
         mean_r += bed.radius[i] / bed.size();
       }
       const double g = std::max(st.gravity.norm(), 1e-12);
-      const double threshold = s.bed.settle_ke_per_grain > 0 ? s.bed.settle_ke_per_grain
-                                                              : 1e-4 * mean_mass * g * mean_r;
-      const std::int64_t check_every = std::max<std::int64_t>(1, static_cast<std::int64_t>(1e-3 / st.dt));
+      const double threshold =
+          s.bed.settle_ke_per_grain > 0 ? s.bed.settle_ke_per_grain : 1e-4 * mean_mass * g * mean_r;
+      const std::int64_t check_every =
+          std::max<std::int64_t>(1, static_cast<std::int64_t>(1e-3 / st.dt));
       double ke = 0;
       // settle for at least the free-fall time through the region before testing the energy
       const double fall = std::sqrt(2.0 * 0.05 / g);

@@ -20,7 +20,8 @@ Simulation::Simulation(Particles g, std::vector<Wall> w, std::vector<Material> m
       settings_(settings),
       materials_(std::move(materials)),
       pair_table_(resolve_pair_table(materials_, contact, overrides)) {
-  settings_.threads = std::clamp(settings_.threads, 1, 64);  // 64: per-thread slots in the wall pass
+  settings_.threads =
+      std::clamp(settings_.threads, 1, 64);  // 64: per-thread slots in the wall pass
   settings_.models = contact.models;
   neighbours_.configure(grains.radius, settings_.skin);
   force_buffer_.assign(settings_.threads, {});
@@ -66,9 +67,9 @@ void Simulation::step() {
   }
   if (!(diag_.max_overlap_ratio <= settings_.max_overlap_ratio)) {
     std::ostringstream m;
-    m << "unstable at t = " << time_ << " s (step " << step_index_
-      << "): maximum overlap is " << diag_.max_overlap_ratio * 100
-      << "% of a grain radius (bound " << settings_.max_overlap_ratio * 100
+    m << "unstable at t = " << time_ << " s (step " << step_index_ << "): maximum overlap is "
+      << diag_.max_overlap_ratio * 100 << "% of a grain radius (bound "
+      << settings_.max_overlap_ratio * 100
       << "%). The time step is too large for the stiffness or k_n too small for the speeds.";
     throw InstabilityError(m.str());
   }
@@ -83,7 +84,8 @@ void Simulation::kick(double h) {
 #pragma omp parallel for num_threads(settings_.threads) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     v[i] += (h * grains.inv_mass[i]) * f[i];
-    w[i] += (h * grains.inv_inertia[i]) * t[i];  // solid sphere: isotropic inertia, no gyroscopic term
+    w[i] +=
+        (h * grains.inv_inertia[i]) * t[i];  // solid sphere: isotropic inertia, no gyroscopic term
   }
 }
 

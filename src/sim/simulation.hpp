@@ -18,21 +18,21 @@
 namespace regolith {
 
 struct SimulationSettings {
-  double dt = 1e-5;                  // s
-  Vec3 gravity = Vec3::Zero();       // m/s^2
-  double skin = 0;                   // m, Verlet skin
+  double dt = 1e-5;             // s
+  Vec3 gravity = Vec3::Zero();  // m/s^2
+  double skin = 0;              // m, Verlet skin
   int threads = 1;
   ContactModelChoice models;
-  double max_overlap_ratio = 0.1;    // overlap / radius that counts as a blow-up
+  double max_overlap_ratio = 0.1;  // overlap / radius that counts as a blow-up
 };
 
 // Per-step quantities computed in the force pass at no extra cost.
 struct StepDiagnostics {
-  std::int64_t contacts = 0;        // grain-grain contacts with overlap
-  std::int64_t wall_contacts = 0;   // grain-wall contacts with overlap
-  double max_overlap_ratio = 0;     // max over contacts of overlap / smaller radius
-  std::vector<Vec3> wall_force;     // N, total force of grains on each wall
-  std::vector<Vec3> wall_torque;    // N m, about each wall's current origin
+  std::int64_t contacts = 0;       // grain-grain contacts with overlap
+  std::int64_t wall_contacts = 0;  // grain-wall contacts with overlap
+  double max_overlap_ratio = 0;    // max over contacts of overlap / smaller radius
+  std::vector<Vec3> wall_force;    // N, total force of grains on each wall
+  std::vector<Vec3> wall_torque;   // N m, about each wall's current origin
 };
 
 class Simulation {

@@ -49,7 +49,8 @@ DerivedTimestep derive_timestep(const Scenario& s, const Particles& grains) {
     d.bed_height = volume / (s.timestep.packing_fraction * bed_area(s.bed.region));
   const double phi = s.timestep.packing_fraction;
   if (s.timestep.v_max > 0) d.k_n_kinetic = d.typical_mass * std::pow(s.timestep.v_max / x_max, 2);
-  if (g > 0 && d.bed_height > 0) d.k_n_overburden = phi * rho * g * d.bed_height * size * size / x_max;
+  if (g > 0 && d.bed_height > 0)
+    d.k_n_overburden = phi * rho * g * d.bed_height * size * size / x_max;
 
   d.k_n_given = s.contact.k_n > 0;
   d.k_n = d.k_n_given ? s.contact.k_n : std::max(d.k_n_kinetic, d.k_n_overburden);
@@ -72,30 +73,38 @@ DerivedTimestep derive_timestep(const Scenario& s, const Particles& grains) {
     v << d.dt;
     throw InputError(file, "timestep.dt", v.str(), m.str());
   }
-  if (s.timestep.v_max > 0) d.expected_overlap_kinetic = s.timestep.v_max * std::sqrt(d.typical_mass / d.k_n);
-  if (d.k_n_overburden > 0) d.expected_overlap_overburden = phi * rho * g * d.bed_height * size * size / d.k_n;
+  if (s.timestep.v_max > 0)
+    d.expected_overlap_kinetic = s.timestep.v_max * std::sqrt(d.typical_mass / d.k_n);
+  if (d.k_n_overburden > 0)
+    d.expected_overlap_overburden = phi * rho * g * d.bed_height * size * size / d.k_n;
   d.skin = s.timestep.skin > 0 ? s.timestep.skin : 0.2 * d.median_radius;
   return d;
 }
 
 std::string describe(const DerivedTimestep& d, const Scenario& s) {
   std::ostringstream o;
-  o << "k_n                    = " << d.k_n << " N/m" << (d.k_n_given ? " (given)" : " (derived)") << "\n";
-  if (d.k_n_kinetic > 0) o << "  Eq. 1.13 (kinetic)   = " << d.k_n_kinetic << " N/m, v_max = " << s.timestep.v_max << " m/s\n";
+  o << "k_n                    = " << d.k_n << " N/m" << (d.k_n_given ? " (given)" : " (derived)")
+    << "\n";
+  if (d.k_n_kinetic > 0)
+    o << "  Eq. 1.13 (kinetic)   = " << d.k_n_kinetic << " N/m, v_max = " << s.timestep.v_max
+      << " m/s\n";
   if (d.k_n_overburden > 0)
     o << "  Eq. 1.14 (overburden)= " << d.k_n_overburden << " N/m, H = " << d.bed_height << " m\n";
   o << "k_t                    = " << d.k_n * s.contact.k_t_over_k_n << " N/m\n";
   o << "typical grain mass     = " << d.typical_mass << " kg\n";
   o << "smallest radius        = " << d.smallest_radius << " m\n";
   o << "shortest contact       = " << d.shortest_contact << " s\n";
-  o << "dt                     = " << d.dt << " s" << (d.dt_given ? " (given)" : " (derived)") << "\n";
+  o << "dt                     = " << d.dt << " s" << (d.dt_given ? " (given)" : " (derived)")
+    << "\n";
   o << "steps per contact      = " << d.steps_per_contact << "\n";
   if (d.expected_overlap_kinetic > 0)
-    o << "expected max overlap   = " << d.expected_overlap_kinetic << " m = "
-      << 100 * d.expected_overlap_kinetic / d.smallest_radius << "% of the smallest radius (impacts at v_max)\n";
+    o << "expected max overlap   = " << d.expected_overlap_kinetic
+      << " m = " << 100 * d.expected_overlap_kinetic / d.smallest_radius
+      << "% of the smallest radius (impacts at v_max)\n";
   if (d.expected_overlap_overburden > 0)
-    o << "expected static overlap= " << d.expected_overlap_overburden << " m = "
-      << 100 * d.expected_overlap_overburden / d.smallest_radius << "% of the smallest radius (bed bottom)\n";
+    o << "expected static overlap= " << d.expected_overlap_overburden
+      << " m = " << 100 * d.expected_overlap_overburden / d.smallest_radius
+      << "% of the smallest radius (bed bottom)\n";
   o << "neighbour skin         = " << d.skin << " m\n";
   o << "steps for the run      = " << static_cast<long long>(std::ceil(s.duration / d.dt)) << "\n";
   return o.str();

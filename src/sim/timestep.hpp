@@ -14,21 +14,21 @@
 namespace regolith {
 
 struct DerivedTimestep {
-  double k_n = 0;              // N/m, in use
-  double k_n_kinetic = 0;      // N/m, Eq. 1.13 (0 if v_max is not given)
-  double k_n_overburden = 0;   // N/m, Eq. 1.14 (0 without gravity or bed height)
+  double k_n = 0;             // N/m, in use
+  double k_n_kinetic = 0;     // N/m, Eq. 1.13 (0 if v_max is not given)
+  double k_n_overburden = 0;  // N/m, Eq. 1.14 (0 without gravity or bed height)
   bool k_n_given = false;
-  double typical_mass = 0;     // kg, mean mass of the bed grains (thesis Sec. 2.3.3)
-  double smallest_radius = 0;  // m
-  double median_radius = 0;    // m
-  double bed_height = 0;       // m, used in Eq. 1.14
-  double shortest_contact = 0; // s, pi sqrt(mu_min / k_n)
-  double dt = 0;               // s, in use
+  double typical_mass = 0;      // kg, mean mass of the bed grains (thesis Sec. 2.3.3)
+  double smallest_radius = 0;   // m
+  double median_radius = 0;     // m
+  double bed_height = 0;        // m, used in Eq. 1.14
+  double shortest_contact = 0;  // s, pi sqrt(mu_min / k_n)
+  double dt = 0;                // s, in use
   bool dt_given = false;
   double steps_per_contact = 0;
-  double expected_overlap_kinetic = 0;    // m, v_max sqrt(m / k_n)
-  double expected_overlap_overburden = 0; // m, phi rho g H s^2 / k_n
-  double skin = 0;             // m
+  double expected_overlap_kinetic = 0;     // m, v_max sqrt(m / k_n)
+  double expected_overlap_overburden = 0;  // m, phi rho g H s^2 / k_n
+  double skin = 0;                         // m
 };
 
 // `grains` holds the radii and masses the run will have (positions are not needed).

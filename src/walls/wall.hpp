@@ -27,22 +27,22 @@ enum class MotionKind { kFixed, kConstantVelocity, kOscillation, kRotation };
 
 struct WallMotion {
   MotionKind kind = MotionKind::kFixed;
-  Vec3 velocity = Vec3::Zero();       // m/s (constant_velocity)
-  Vec3 direction = Vec3::UnitZ();     // unit (oscillation)
-  double amplitude = 0;               // m (oscillation)
-  double angular_frequency = 0;       // rad/s (oscillation): x = A sin(w t + phase)
-  double phase = 0;                   // rad (oscillation)
-  Vec3 axis = Vec3::UnitZ();          // unit (rotation)
-  Vec3 axis_point = Vec3::Zero();     // m, a point on the rotation axis
-  double angular_velocity = 0;        // rad/s (rotation)
+  Vec3 velocity = Vec3::Zero();    // m/s (constant_velocity)
+  Vec3 direction = Vec3::UnitZ();  // unit (oscillation)
+  double amplitude = 0;            // m (oscillation)
+  double angular_frequency = 0;    // rad/s (oscillation): x = A sin(w t + phase)
+  double phase = 0;                // rad (oscillation)
+  Vec3 axis = Vec3::UnitZ();       // unit (rotation)
+  Vec3 axis_point = Vec3::Zero();  // m, a point on the rotation axis
+  double angular_velocity = 0;     // rad/s (rotation)
 };
 
 // Closest point of a wall surface to a point.
 struct SurfacePoint {
-  Vec3 point;        // m, on the surface
-  Vec3 normal;       // unit, from the query point towards the surface (the contact normal)
-  double distance;   // m, from the query point to the surface; negative once a one-sided
-                     // surface has been crossed
+  Vec3 point;       // m, on the surface
+  Vec3 normal;      // unit, from the query point towards the surface (the contact normal)
+  double distance;  // m, from the query point to the surface; negative once a one-sided
+                    // surface has been crossed
 };
 
 struct Wall {
@@ -70,7 +70,9 @@ struct Wall {
   // Sets the pose at time t (analytic in t, so no drift accumulates over a long run).
   void move_to(double t);
   // Velocity of the wall material at a point (m/s).
-  Vec3 velocity_at(const Vec3& x) const { return linear_velocity + angular_velocity.cross(x - origin); }
+  Vec3 velocity_at(const Vec3& x) const {
+    return linear_velocity + angular_velocity.cross(x - origin);
+  }
   // Closest surface point to x in the current pose.
   SurfacePoint closest(const Vec3& x) const;
   // Radius of a sphere about `origin` containing the surface (infinite for a plane).

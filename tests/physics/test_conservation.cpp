@@ -25,8 +25,10 @@ Particles cluster(int n, unsigned seed) {
     const Vec3 x = spacing * Vec3(k % side, (k / side) % side, k / (side * side)) +
                    2e-4 * Vec3(u(rng), u(rng), u(rng));
     // converging velocities so the cluster collides, plus random spins
-    const Vec3 v = -100.0 * (x - Vec3::Constant(0.5 * spacing * side)) + 0.05 * Vec3(u(rng), u(rng), u(rng));
-    p.add(k, x, v, 200.0 * Vec3(u(rng), u(rng), u(rng)), 1e-3 * (0.8 + 0.4 * (u(rng) + 1) / 2), 2500, 0);
+    const Vec3 v =
+        -100.0 * (x - Vec3::Constant(0.5 * spacing * side)) + 0.05 * Vec3(u(rng), u(rng), u(rng));
+    p.add(k, x, v, 200.0 * Vec3(u(rng), u(rng), u(rng)), 1e-3 * (0.8 + 0.4 * (u(rng) + 1) / 2),
+          2500, 0);
   }
   return p;
 }

@@ -32,11 +32,13 @@ Collision grain_grain(double eps, double r1, double r2, double v) {
   int contact_steps = 0;
   for (int s = 0; s < 20000; ++s) {
     sim.step();
-    if (sim.diagnostics().contacts > 0) ++contact_steps;
-    else if (contact_steps > 0) break;
+    if (sim.diagnostics().contacts > 0)
+      ++contact_steps;
+    else if (contact_steps > 0)
+      break;
   }
-  return {-testing::separation_speed(sim.grains, 0, 1) / v_in,
-          contact_steps * sim.settings().dt, tc};
+  return {-testing::separation_speed(sim.grains, 0, 1) / v_in, contact_steps * sim.settings().dt,
+          tc};
 }
 
 Collision grain_wall(double eps, double r, double v) {
@@ -50,8 +52,10 @@ Collision grain_wall(double eps, double r, double v) {
   int contact_steps = 0;
   for (int s = 0; s < 20000; ++s) {
     sim.step();
-    if (sim.diagnostics().wall_contacts > 0) ++contact_steps;
-    else if (contact_steps > 0) break;
+    if (sim.diagnostics().wall_contacts > 0)
+      ++contact_steps;
+    else if (contact_steps > 0)
+      break;
   }
   return {sim.grains.velocity[0].z() / v, contact_steps * sim.settings().dt, tc};
 }

@@ -17,9 +17,10 @@ std::unique_ptr<Simulation> make(int threads) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Particles p;
   for (int i = 0; i < 400; ++i) {
-    const Vec3 x(0.003 + 0.0035 * (i % 8), 0.003 + 0.0035 * ((i / 8) % 8), 0.002 + 0.0035 * (i / 64));
-    p.add(i, x, Vec3(u(rng) - 0.5, u(rng) - 0.5, -u(rng)) * 0.1, Vec3::Zero(), 1.3e-3 + 2e-4 * u(rng),
-          2500, 0);
+    const Vec3 x(0.003 + 0.0035 * (i % 8), 0.003 + 0.0035 * ((i / 8) % 8),
+                 0.002 + 0.0035 * (i / 64));
+    p.add(i, x, Vec3(u(rng) - 0.5, u(rng) - 0.5, -u(rng)) * 0.1, Vec3::Zero(),
+          1.3e-3 + 2e-4 * u(rng), 2500, 0);
   }
   std::vector<Wall> walls = {testing::floor_plane()};
   Wall side;
@@ -35,10 +36,12 @@ std::unique_ptr<Simulation> make(int threads) {
   walls.push_back(side);
   Material m = testing::material(0.5, 0.5, 0.6, 0.1);
   m.friction_twisting = 0.05;
-  auto sim = std::make_unique<Simulation>(
-      p, walls, std::vector<Material>{m},
-      testing::contact(2e3, TangentialModel::kLinearHistory, RollingModel::kSds, TwistingModel::kSds),
-      std::vector<MaterialPairOverride>{}, testing::settings(2e-5, Vec3(0, 0, -9.81), 3e-4, threads));
+  auto sim =
+      std::make_unique<Simulation>(p, walls, std::vector<Material>{m},
+                                   testing::contact(2e3, TangentialModel::kLinearHistory,
+                                                    RollingModel::kSds, TwistingModel::kSds),
+                                   std::vector<MaterialPairOverride>{},
+                                   testing::settings(2e-5, Vec3(0, 0, -9.81), 3e-4, threads));
   sim->initialize();
   return sim;
 }

@@ -32,7 +32,7 @@ TEST(Walls, RectangleEdgeAndFace) {
   w.half_length_2 = 0.5;
   w = at_rest(w);
   EXPECT_DOUBLE_EQ(w.closest(Vec3(0.2, 0.1, -0.3)).distance, 0.3);  // two-sided face
-  const SurfacePoint edge = w.closest(Vec3(1.3, 0, 0.4));            // beyond the edge x = 1
+  const SurfacePoint edge = w.closest(Vec3(1.3, 0, 0.4));           // beyond the edge x = 1
   EXPECT_NEAR(edge.distance, 0.5, 1e-15);
   EXPECT_TRUE(edge.point.isApprox(Vec3(1, 0, 0)));
   EXPECT_TRUE(edge.normal.isApprox(Vec3(-0.6, 0, -0.8)));
@@ -44,9 +44,9 @@ TEST(Walls, DiskWithHole) {
   w.rho0 = 0.1;  // hole
   w.rho1 = 0.5;
   w = at_rest(w);
-  EXPECT_NEAR(w.closest(Vec3(0.3, 0, 0.02)).distance, 0.02, 1e-15);       // over the annulus
-  const SurfacePoint hole = w.closest(Vec3(0, 0.05, 0.0));                 // inside the hole
-  EXPECT_NEAR(hole.distance, 0.05, 1e-15);                                 // to the inner rim
+  EXPECT_NEAR(w.closest(Vec3(0.3, 0, 0.02)).distance, 0.02, 1e-15);  // over the annulus
+  const SurfacePoint hole = w.closest(Vec3(0, 0.05, 0.0));           // inside the hole
+  EXPECT_NEAR(hole.distance, 0.05, 1e-15);                           // to the inner rim
   EXPECT_TRUE(hole.point.isApprox(Vec3(0, 0.1, 0)));
 }
 
@@ -59,7 +59,7 @@ TEST(Walls, CylinderInnerSideAndCone) {
   c = at_rest(c);
   const SurfacePoint in = c.closest(Vec3(0.04, 0, 0.1));
   EXPECT_NEAR(in.distance, 0.01, 1e-15);
-  EXPECT_TRUE(in.normal.isApprox(Vec3(1, 0, 0)));                 // towards the wall, outward
+  EXPECT_TRUE(in.normal.isApprox(Vec3(1, 0, 0)));                       // towards the wall, outward
   EXPECT_NEAR(c.closest(Vec3(0, 0.052, 0.1)).distance, -0.002, 1e-15);  // crossed: pushed back in
   // cone from radius 0.1 at z = 0 to 0 at z = 0.1 (45 degrees): distance from the axis point
   // (0, 0, 0) to the surface is 0.1 / sqrt(2)

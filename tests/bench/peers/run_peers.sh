@@ -74,7 +74,7 @@ m = re.search(r"Per MPI rank memory allocation \(min/avg/max\) = \S+ \| (\S+) \|
 mem_code = float(m.group(1)) * p * 2**20 / n          # bytes/grain, code's own estimate
 rss = sum(int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", open(f).read()).group(1))
           for f in glob.glob(tprefix + ".*")) * 1024 / n     # bytes/grain, all ranks
-cpg = re.search(r"BENCH .*contacts_per_grain=(\S+)", txt).group(1)
+cpg = re.search(r"^BENCH .*contacts_per_grain=(\S+)", txt, re.M).group(1)
 print(f"{code}\tN={n}\tprocs={p}\tsteps={s}\tloop_time={t:.3f}\tparticle_steps_per_second={n*s/t:.4g}"
       f"\tcontacts_per_grain={float(cpg):.3f}\tmem_code_B_per_grain={mem_code:.0f}"
       f"\tmaxrss_B_per_grain={rss:.0f}\tload1={load}")
