@@ -105,6 +105,8 @@ inline ContactResult contact_kernel(const PairParams& p, const ContactKinematics
   if constexpr (TM == TangentialModel::kLinearHistory) {
     Vec3& s = h.tangential_spring;
     // Keep S in the current tangent plane with its length unchanged as the contact rotates.
+    // (The rolling spring below does the same. Written out twice on purpose: the shared inline
+    // helper we tried cost 15% of the 2e4-grain bench with GCC 12, 5.8e6 -> 4.9e6 steps/s.)
     const double s_len2 = s.squaredNorm();
     if (s_len2 > 0.0) {
       s -= s.dot(n) * n;

@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "io/hdf5_util.hpp"
 
 #ifndef REGOLITH_VERSION
 // The build is expected to define this from the CMake project version.
@@ -27,6 +28,11 @@
 
 namespace regolith {
 namespace {
+
+using hdf5::Hid;
+using hdf5::QuietHdf5Errors;
+using hdf5::hdf5_error_text;
+using hdf5::string_type;
 
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
 
@@ -37,80 +43,6 @@ constexpr hsize_t kHistoryWidth = 7;
 // Upper bound on one chunk: HDF5 limits chunks to 4 GiB, and the checksum is per chunk.
 constexpr hsize_t kMaxChunkBytes = hsize_t(8) << 20;
 
-// ---- HDF5 plumbing (as in run_output.cpp) ----------------------------------------------------
-
-class Hid {
- public:
-  Hid() = default;
-  Hid(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  Hid(Hid&& o) noexcept : id_(std::exchange(o.id_, H5I_INVALID_HID)), close_(o.close_) {}
-  Hid& operator=(Hid&& o) noexcept {
-    if (this != &o) {
-      reset();
-      id_ = std::exchange(o.id_, H5I_INVALID_HID);
-      close_ = o.close_;
-    }
-    return *this;
-  }
-  Hid(const Hid&) = delete;
-  Hid& operator=(const Hid&) = delete;
-  ~Hid() { reset(); }
-  void reset() {
-    if (id_ >= 0 && close_ != nullptr) close_(id_);
-    id_ = H5I_INVALID_HID;
-  }
-  hid_t release() { return std::exchange(id_, H5I_INVALID_HID); }
-  hid_t get() const { return id_; }
-  operator hid_t() const { return id_; }  // NOLINT: handles are passed to the C API everywhere
-
- private:
-  hid_t id_ = H5I_INVALID_HID;
-  herr_t (*close_)(hid_t) = nullptr;
-};
-
-// HDF5's automatic error printing off for a scope: errors become exceptions carrying the text.
-class QuietHdf5Errors {
- public:
-  QuietHdf5Errors() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  QuietHdf5Errors(const QuietHdf5Errors&) = delete;
-  QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
-// The two innermost (most specific) descriptions on HDF5's error stack; the outer ones only
-// repeat that the API call failed.
-std::string hdf5_error_text() {
-  std::string text;
-  H5Ewalk2(
-      H5E_DEFAULT, H5E_WALK_UPWARD,
-      [](unsigned n, const H5E_error2_t* e, void* out) -> herr_t {
-        auto& s = *static_cast<std::string*>(out);
-        if (n >= 2) return 1;  // stop the walk
-        if (e->desc != nullptr && e->desc[0] != '\0') {
-          if (!s.empty()) s += "; ";
-          s += e->desc;
-        }
-        return 0;
-      },
-      &text);
-  std::replace(text.begin(), text.end(), '\n', ' ');
-  return text.empty() ? std::string("no HDF5 error details") : text;
-}
-
-Hid string_type(std::size_t size) {
-  Hid t(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(t, size == 0 ? 1 : size);
-  H5Tset_strpad(t, H5T_STR_NULLPAD);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return t;
-}
 
 std::vector<double> pack_history(const std::vector<ContactHistory>& h) {
   std::vector<double> out;
