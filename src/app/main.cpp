@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
     if (*run_cmd) return regolith::command_run(run);
     if (*val_cmd) return regolith::command_validate(validate_scenario, validate_overrides);
     if (*bench_cmd) return regolith::command_bench(bench);
+  } catch (const regolith::InstabilityError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 3;
   } catch (const regolith::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -281,6 +281,16 @@ Scenario load_scenario(const std::filesystem::path& path,
     text << root;
     s.resolved_toml = text.str();
   }
+  {
+    toml::table inputs;
+    for (const char* k : {"materials", "contact", "timestep", "walls"})
+      if (const toml::node* n = root.get(k)) inputs.insert(k, *n);
+    if (const toml::node* n = root.at_path("grains.bed").node()) inputs.insert("bed", *n);
+    if (const toml::node* n = root.at_path("simulation.gravity").node()) inputs.insert("gravity", *n);
+    std::ostringstream text;
+    text << inputs;
+    s.bed_inputs = text.str();
+  }
   const std::filesystem::path dir = path.parent_path();
   TableReader top(root, "", file);
 
@@ -399,8 +409,8 @@ Scenario load_scenario(const std::filesystem::path& path,
         st.require(bed.settle_ke_per_grain >= 0, "ke_per_grain", "must be >= 0 (J)");
         if (st.has("gravity")) bed.settle_gravity = st.vec3("gravity");
         bed.settle_stiffness_factor = st.number("stiffness_factor", 1.0);
-        st.require(bed.settle_stiffness_factor > 0 && bed.settle_stiffness_factor <= 1,
-                   "stiffness_factor", "must lie in (0, 1]");
+        st.require(bed.settle_stiffness_factor > 0 && bed.settle_stiffness_factor <= 100,
+                   "stiffness_factor", "must lie in (0, 100]");
         st.finish();
       }
       b.finish();

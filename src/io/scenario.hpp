@@ -35,8 +35,8 @@ struct BedSpec {
   double settle_time_max = 2.0;        // s
   double settle_ke_per_grain = 0;      // J; 0 = 1e-4 m g r of a mean grain (speeds ~ 1 cm/s)
   std::optional<Vec3> settle_gravity;  // m/s^2, default: the scenario's gravity
-  // Settling may use a softer spring (k_n * factor) with a step longer by 1/sqrt(factor), so
-  // the same steps resolve a contact; the settled bed then relaxes a little under the real k_n.
+  // Settling may use another spring (k_n * factor) with the step scaled by 1/sqrt(factor), so
+  // the same steps resolve a contact: softer to settle fast, stiffer for grains that fall far.
   double settle_stiffness_factor = 1.0;
   std::string save;  // path of the settled-bed checkpoint, reused if it matches
   std::uint64_t seed = 1;
@@ -70,6 +70,9 @@ struct Scenario {
   std::filesystem::path path;
   std::string name;
   std::string resolved_toml;    // after --set overrides
+  // Everything a settled bed depends on, as resolved TOML: [materials], [contact], [timestep],
+  // [[walls]], [grains.bed] and the gravity. A cached bed is reused only when this matches.
+  std::string bed_inputs;
   double duration = 0;          // s
   Vec3 gravity = Vec3::Zero();  // m/s^2
   int threads = 1;

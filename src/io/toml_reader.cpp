@@ -146,7 +146,7 @@ std::vector<TableReader> TableReader::tables(const std::string& key) {
   int i = 0;
   for (const auto& e : *a) {
     if (!e.is_table()) fail(key, "must be an array of tables");
-    out.emplace_back(*e.as_table(), full(key) + "[" + std::to_string(i++) + "]", file_);
+    out.emplace_back(*e.as_table(), full(key) + "." + std::to_string(i++), file_);  // as --set
   }
   return out;
 }

@@ -1,6 +1,7 @@
 #include "sim/setup.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <sstream>
@@ -21,31 +22,12 @@ double density_of(const Scenario& s, const GrainSpec& g) {
   return g.density > 0 ? g.density : s.materials[g.material].density;
 }
 
-// What a cached settled bed must match to be reused: the bed, the materials, the contact law,
-// the walls, gravity and the step.
+// What a cached settled bed must match to be reused: the scenario's bed inputs (resolved TOML)
+// and the derived stiffness and step.
 std::string bed_fingerprint(const Scenario& s, const DerivedTimestep& d) {
   std::ostringstream f;
   f.precision(17);
-  f << "bed v1 count=" << s.bed.count << " seed=" << s.bed.seed << " gap=" << s.bed.gap
-    << " size=" << int(s.bed.size.kind) << "," << s.bed.size.radius << "," << s.bed.size.mean << ","
-    << s.bed.size.sigma << "," << s.bed.size.cutoff_sigmas << "," << s.bed.size.r_min << ","
-    << s.bed.size.r_max << "," << s.bed.size.index << " region=" << int(s.bed.region.kind) << ","
-    << s.bed.region.lo.transpose() << "," << s.bed.region.hi.transpose() << ","
-    << s.bed.region.base_center.transpose() << "," << s.bed.region.radius << ","
-    << s.bed.region.height << " settle=" << s.bed.settle_time_max << ","
-    << s.bed.settle_ke_per_grain << "," << s.bed.settle_stiffness_factor << " k_n=" << d.k_n
-    << " dt=" << d.dt << " skin=" << d.skin;
-  const Material& m = s.materials[s.bed.material];
-  f << " material=" << m.density << "," << m.restitution_normal << "," << m.restitution_tangential
-    << "," << m.friction_static << "," << m.friction_rolling << "," << m.friction_twisting;
-  f << " models=" << int(s.contact.models.tangential) << int(s.contact.models.rolling)
-    << int(s.contact.models.twisting) << " g=" << s.gravity.transpose();
-  if (s.bed.settle_gravity) f << " settle_g=" << s.bed.settle_gravity->transpose();
-  for (const Wall& w : s.walls)
-    f << " wall=" << w.name << "," << int(w.shape) << "," << w.origin0.transpose() << ","
-      << w.frame0.col(2).transpose() << "," << w.half_length_1 << "," << w.half_length_2 << ","
-      << w.rho0 << "," << w.z0 << "," << w.rho1 << "," << w.z1 << "," << w.shell_radius << ","
-      << int(w.motion.kind) << "," << s.materials[w.material].friction_static;
+  f << "bed v2 k_n=" << d.k_n << " dt=" << d.dt << " skin=" << d.skin << "\n" << s.bed_inputs;
   return f.str();
 }
 
@@ -128,6 +110,12 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
     start = read_checkpoint(s.grains_checkpoint);
     grains = start.particles;
     have_start = true;
+    for (std::uint16_t m : grains.material)
+      if (m >= s.materials.size())
+        throw InputError(s.path.string(), "grains.checkpoint", s.grains_checkpoint,
+                         "the checkpoint's grains use material #" + std::to_string(m) +
+                             " but the scenario defines only " + std::to_string(s.materials.size()) +
+                             " (materials are numbered in alphabetical order of their names)");
   }
 
   if (s.bed.enabled) {
@@ -155,7 +143,15 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
       ContactSettings soft = contact_for(s, d);
       soft.k_n *= s.bed.settle_stiffness_factor;
       st.dt /= std::sqrt(s.bed.settle_stiffness_factor);
-      Simulation settle(bed, s.walls, s.materials, soft, s.pair_overrides, st);
+      // the walls stand still while the bed settles (a shaking floor starts shaking afterwards)
+      std::vector<Wall> still = s.walls;
+      for (Wall& w : still) {  // frozen in their pose at t = 0
+        w.move_to(0.0);
+        w.origin0 = w.origin;
+        w.frame0 = w.frame;
+        w.motion.kind = MotionKind::kFixed;
+      }
+      Simulation settle(bed, still, s.materials, soft, s.pair_overrides, st);
       settle.initialize();
       double mean_mass = 0, mean_r = 0;
       for (std::size_t i = 0; i < bed.size(); ++i) {
@@ -168,16 +164,31 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
       const std::int64_t check_every =
           std::max<std::int64_t>(1, static_cast<std::int64_t>(1e-3 / st.dt));
       double ke = 0;
-      // settle for at least the free-fall time through the region before testing the energy
-      const double fall = std::sqrt(2.0 * 0.05 / g);
+      // settle for at least the free-fall time through the filled column before testing the energy
+      double z_lo = 1e300, z_hi = -1e300;
+      for (const Vec3& x : bed.position) {
+        z_lo = std::min(z_lo, x.z());
+        z_hi = std::max(z_hi, x.z());
+      }
+      const double fall = std::sqrt(2.0 * std::max(z_hi - z_lo, 0.0) / g);
       while (settle.time() < s.bed.settle_time_max) {
-        settle.step();
+        try {
+          settle.step();
+        } catch (const InstabilityError& e) {
+          throw InstabilityError(std::string("while settling the bed: ") + e.what() +
+                                 " Try grains.bed.settle.stiffness_factor > 1 (a stiffer spring).");
+        }
         if (settle.step_index() % check_every == 0) {
           ke = settle.kinetic_energy() / bed.size();
           if (progress) progress(settle.time(), settle.step_index(), ke, threshold);
           if (settle.time() > std::min(fall, 0.5 * s.bed.settle_time_max) && ke < threshold) break;
         }
       }
+      if (!(ke < threshold))
+        std::fprintf(stderr,
+                     "warning: the bed reached grains.bed.settle.time_max = %g s with %g J of kinetic "
+                     "energy per grain, above the target %g J: it is not fully at rest\n",
+                     s.bed.settle_time_max, ke, threshold);
       start = settle.checkpoint(fingerprint);
       grains = start.particles;
       have_start = true;

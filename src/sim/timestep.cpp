@@ -106,7 +106,7 @@ std::string describe(const DerivedTimestep& d, const Scenario& s) {
       << " m = " << 100 * d.expected_overlap_overburden / d.smallest_radius
       << "% of the smallest radius (bed bottom)\n";
   o << "neighbour skin         = " << d.skin << " m\n";
-  o << "steps for the run      = " << static_cast<long long>(std::ceil(s.duration / d.dt)) << "\n";
+  o << "steps for the run      = " << std::llround(s.duration / d.dt) << "\n";
   return o.str();
 }
 
