@@ -161,7 +161,7 @@ int command_run(const RunOptions& o) {
     if (k % snap_every == 0) out.write_snapshot(sim.time(), k, sim.grains);
     if (k % ckpt_every == 0 && k > 0) write_checkpoint(ckpt_path, sim.checkpoint(s.resolved_toml));
   };
-  emit(sim.step_index());
+  if (o.restart.empty()) emit(sim.step_index());  // a restart's first state is already on file
   ProgressLine line("run", s.duration, s.output.progress_interval);
   sim.profile().reset();
   const auto t0 = std::chrono::steady_clock::now();
