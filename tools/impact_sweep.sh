@@ -2,7 +2,8 @@
 # Penetration depth against impact speed for the three impactor densities of thesis Sec. 3.4.2
 # (steel 7.6, aluminium 2.7, nylon 1.15 g/cm^3) into the bed of scenarios/impact.toml, at
 # 1-4 m/s. Writes out/impact_sweep/depths.csv and depth_vs_speed.png. Each run takes about a
-# minute on 2 cores once the bed is settled (the first run settles and caches it).
+# minute on 2 cores once the bed is settled (the first run settles and caches it). k_n and dt
+# stay those of the scenario (v_max = 2.5 m/s, 2% overlap): at 4 m/s overlaps reach ~3%.
 #   tools/impact_sweep.sh [scenario] [speeds...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +15,7 @@ for m in steel aluminium nylon; do
   for v in $speeds; do
     run="$out/${m}_${v}"
     build/regolith run "$scenario" --out "$run" --set "grains.list.0.material=\"$m\"" \
-      --set "grains.list.0.velocity=[0.0,0.0,-$v]" --set "timestep.v_max=$(python3 -c "print(max(2.5, 1.25*$v))")" \
+      --set "grains.list.0.velocity=[0.0,0.0,-$v]" \
       2> "$run.log" > /dev/null
     depth=$(sed -n "s/.*final penetration depth of 'impactor' = \([-0-9.e]*\) m/\1/p" "$run.log")
     echo "$m,$v,$depth" | tee -a "$out/depths.csv"
