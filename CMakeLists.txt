@@ -15,6 +15,7 @@ option(REGOLITH_BUILD_TESTS "Build the GoogleTest suite" ON)
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(REGOLITH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -g)
+  add_compile_definitions(REGOLITH_SANITIZE_BUILD)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(REGOLITH_NATIVE)
@@ -39,7 +40,8 @@ add_library(regolith_lib STATIC ${REGOLITH_LIB_SOURCES})
 target_include_directories(regolith_lib PUBLIC ${CMAKE_SOURCE_DIR}/src ${HDF5_INCLUDE_DIRS})
 target_link_libraries(regolith_lib PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES}
                                           tomlplusplus::tomlplusplus)
-target_compile_definitions(regolith_lib PUBLIC REGOLITH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(regolith_lib PUBLIC REGOLITH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                 REGOLITH_VERSION="${PROJECT_VERSION}")
 
 file(GLOB REGOLITH_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(regolith ${REGOLITH_APP_SOURCES})

@@ -222,7 +222,7 @@ SizeDistribution read_size(TableReader t) {
     d.kind = SizeDistribution::Kind::kNormal;
     d.mean = radius("mean");
     d.sigma = t.number("sigma");
-    t.require(d.sigma >= 0, "sigma", "must be >= 0 (m)");
+    t.require(d.sigma > 0, "sigma", "must be > 0 (m); for one size use type = \"mono\"");
     d.cutoff_sigmas = t.number("cutoff_sigmas", 1.0);
     t.require(d.cutoff_sigmas > 0, "cutoff_sigmas", "must be > 0");
     t.require(d.mean - d.cutoff_sigmas * d.sigma > 0, "sigma",
@@ -286,7 +286,8 @@ Scenario load_scenario(const std::filesystem::path& path,
     for (const char* k : {"materials", "contact", "timestep", "walls"})
       if (const toml::node* n = root.get(k)) inputs.insert(k, *n);
     if (const toml::node* n = root.at_path("grains.bed").node()) inputs.insert("bed", *n);
-    if (const toml::node* n = root.at_path("simulation.gravity").node()) inputs.insert("gravity", *n);
+    if (const toml::node* n = root.at_path("simulation.gravity").node())
+      inputs.insert("gravity", *n);
     std::ostringstream text;
     text << inputs;
     s.bed_inputs = text.str();
@@ -315,8 +316,8 @@ Scenario load_scenario(const std::filesystem::path& path,
       s.material_index[name] = static_cast<std::uint16_t>(s.materials.size());
       s.materials.push_back(read_material(mats.table(name), name, dir));
     }
-    mats.require(!s.materials.empty(), "materials", "at least one material is needed");
     mats.finish();
+    top.require(!s.materials.empty(), "materials", "at least one material is needed");
   }
 
   if (top.has("contact")) {
@@ -366,11 +367,13 @@ Scenario load_scenario(const std::filesystem::path& path,
     ts.steps_per_contact = t.number("steps_per_contact", ts.steps_per_contact);
     t.require(ts.steps_per_contact >= 1, "steps_per_contact", "must be >= 1");
     ts.min_steps_per_contact = t.number("min_steps_per_contact", ts.min_steps_per_contact);
+    t.require(ts.min_steps_per_contact >= 1, "min_steps_per_contact", "must be >= 1");
     ts.v_max = t.number("v_max", ts.v_max);
     t.require(ts.v_max >= 0, "v_max", "must be >= 0 (m/s)");
     ts.overlap_max = t.number("overlap_max", ts.overlap_max);
     t.require(ts.overlap_max > 0 && ts.overlap_max < 1, "overlap_max", "must lie in (0, 1)");
     ts.bed_height = t.number("bed_height", ts.bed_height);
+    t.require(ts.bed_height >= 0, "bed_height", "must be >= 0 (m); 0 = estimated from the bed");
     ts.packing_fraction = t.number("packing_fraction", ts.packing_fraction);
     t.require(ts.packing_fraction > 0 && ts.packing_fraction < 1, "packing_fraction",
               "must lie in (0, 1)");
@@ -381,7 +384,14 @@ Scenario load_scenario(const std::filesystem::path& path,
 
   {
     std::size_t i = 0;
-    for (TableReader w : top.tables("walls")) s.walls.push_back(read_wall(w, s, i++));
+    for (TableReader w : top.tables("walls")) {
+      s.walls.push_back(read_wall(w, s, i));
+      for (std::size_t k = 0; k + 1 < s.walls.size(); ++k)
+        if (s.walls[k].name == s.walls.back().name)
+          throw InputError(file, "walls." + std::to_string(i) + ".name", s.walls.back().name,
+                           "another wall has this name; wall names label the output");
+      ++i;
+    }
   }
 
   {
@@ -391,6 +401,7 @@ Scenario load_scenario(const std::filesystem::path& path,
       TableReader b = g.table("bed");
       BedSpec& bed = s.bed;
       bed.enabled = true;
+      b.require(b.has("count"), "count", "is required");
       const std::int64_t count = b.integer("count", 0);
       b.require(count > 0, "count", "must be > 0");
       bed.count = static_cast<std::size_t>(count);
@@ -427,6 +438,9 @@ Scenario load_scenario(const std::filesystem::path& path,
       gs.density = e.number("density", 0.0);
       e.require(gs.density >= 0, "density", "must be > 0 (kg/m^3), or absent for the material's");
       e.finish();
+      for (const GrainSpec& other : s.grains)
+        e.require(gs.name.empty() || other.name != gs.name, "name",
+                  "another [[grains.list]] entry has this name");
       s.grains.push_back(gs);
     }
     g.require(s.bed.enabled || !s.grains.empty() || !s.grains_checkpoint.empty(), "bed",
@@ -444,6 +458,7 @@ Scenario load_scenario(const std::filesystem::path& path,
     t.require(o.snapshot_interval >= 0, "snapshot_interval", "must be >= 0 (s)");
     t.require(o.timeseries_interval >= 0, "timeseries_interval", "must be >= 0 (s)");
     t.require(o.checkpoint_interval >= 0, "checkpoint_interval", "must be >= 0 (s)");
+    t.require(o.progress_interval >= 0, "progress_interval", "must be >= 0 (s)");
     t.finish();
   }
 
@@ -456,6 +471,7 @@ Scenario load_scenario(const std::filesystem::path& path,
     for (const auto& g : s.grains) found = found || g.name == ps.grain;
     p.require(found, "grain", "no [[grains.list]] entry has this name");
     ps.column_radius = p.number("column_radius", 0.0);
+    p.require(ps.column_radius >= 0, "column_radius", "must be >= 0 (m); 0 = the grain's radius");
     p.finish();
     s.probes.push_back(ps);
   }

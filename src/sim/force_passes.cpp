@@ -5,6 +5,14 @@
 #include <algorithm>
 #include <cmath>
 
+// Sanitizer instrumentation of a flattened pass makes GCC take over ten minutes on this file;
+// sanitizer builds check correctness, not speed, so they do without it.
+#if defined(REGOLITH_SANITIZE_BUILD)
+#define REGOLITH_FLATTEN
+#else
+#define REGOLITH_FLATTEN [[gnu::flatten]]
+#endif
+
 namespace regolith {
 
 namespace {
@@ -13,7 +21,7 @@ namespace {
 // small-vector loops into this one loop body (measured on the 2e4-grain bench: 3.1e6 -> 5.7e6
 // particle-steps/s on one thread).
 template <TangentialModel TM, RollingModel RM, TwistingModel WM>
-[[gnu::flatten]] PassStats pair_rows(Particles& p, NeighbourList& list, const PassContext& ctx,
+REGOLITH_FLATTEN PassStats pair_rows(Particles& p, NeighbourList& list, const PassContext& ctx,
                                      std::size_t i0, std::size_t i1, Vec3* force, Vec3* torque) {
   PassStats st;
   const Vec3* x = p.position.data();
@@ -87,7 +95,7 @@ PassStats pair_pass(Particles& p, NeighbourList& list, const PassContext& ctx,
 
 // Candidates [k0, k1) of one wall's list; `flatten` as in pair_rows.
 template <TangentialModel TM, RollingModel RM, TwistingModel WM>
-[[gnu::flatten]] PassStats wall_rows(Particles& p, const Wall& wall, WallContactList& list,
+REGOLITH_FLATTEN PassStats wall_rows(Particles& p, const Wall& wall, WallContactList& list,
                                      const PassContext& ctx, std::size_t k0, std::size_t k1,
                                      Vec3& fw, Vec3& tw) {
   PassStats st;

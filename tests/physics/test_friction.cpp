@@ -5,6 +5,8 @@
 // a = M / (R (m + I/R^2)) = 5/7 mu_r g and stops after d = 7 v0^2 / (10 mu_r g).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "../support/harness.hpp"
 
 namespace regolith {
@@ -39,6 +41,8 @@ TEST(Friction, SlidingSphereRollsAtFiveSevenths) {
     const double slip = sim.grains.velocity[0].x() - sim.grains.spin[0].y() * kR;
     if (t_rolling_start < 0 && slip < 1e-4 * v0) t_rolling_start = sim.time();
   }
+  std::printf("rolling speed %.6f m/s vs 5/7 v0 = %.6f; sliding phase %.5f s vs %.5f s\n",
+              sim.grains.velocity[0].x(), 5.0 / 7.0 * v0, t_rolling_start, t_roll);
   EXPECT_NEAR(sim.grains.velocity[0].x(), 5.0 / 7.0 * v0, 0.005 * v0);
   EXPECT_NEAR(t_rolling_start, t_roll, 0.02 * t_roll);
 }
@@ -59,6 +63,8 @@ TEST_P(RollingResistance, StopsAtAnalyticDistanceAndStays) {
     if (x_stop == 0 && sim.grains.velocity[0].x() <= 0) x_stop = sim.grains.position[0].x();
   }
   ASSERT_GT(x_stop, 0) << "the sphere did not stop";
+  std::printf("stopped after %.5f m vs 7 v0^2 / (10 mu_r g) = %.5f m (%+.2f%%)\n", x_stop,
+              d_expected, 100 * (x_stop / d_expected - 1));
   EXPECT_NEAR(x_stop, d_expected, 0.02 * d_expected);
   // Stopped, it stays: no creep back over a further 0.2 t_stop.
   while (sim.time() < 1.4 * t_stop) sim.step();

@@ -3,6 +3,8 @@
 // (Schwartz et al. 2012, Eq. 6-7; thesis Sec. 1.3).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "../support/harness.hpp"
 
 namespace regolith {
@@ -60,11 +62,18 @@ Collision grain_wall(double eps, double r, double v) {
   return {sim.grains.velocity[0].z() / v, contact_steps * sim.settings().dt, tc};
 }
 
+void report(double eps, const Collision& c) {
+  std::printf("eps_n %.2f: measured %.5f (%+.3f%%), t_c %.4e s vs %.4e s (%+.3f%%)\n", eps,
+              c.restitution, 100 * (c.restitution / eps - 1), c.duration, c.expected_duration,
+              100 * (c.duration / c.expected_duration - 1));
+}
+
 class Restitution : public ::testing::TestWithParam<double> {};
 
 TEST_P(Restitution, EqualGrains) {
   const double eps = GetParam();
   const Collision c = grain_grain(eps, 1e-3, 1e-3, 0.5);
+  report(eps, c);
   EXPECT_NEAR(c.restitution, eps, 0.01 * eps);
   EXPECT_NEAR(c.duration, c.expected_duration, 0.01 * c.expected_duration);
 }
@@ -72,6 +81,7 @@ TEST_P(Restitution, EqualGrains) {
 TEST_P(Restitution, UnequalGrains) {
   const double eps = GetParam();
   const Collision c = grain_grain(eps, 1e-3, 2.5e-3, 0.5);  // mass ratio 15.6
+  report(eps, c);
   EXPECT_NEAR(c.restitution, eps, 0.01 * eps);
   EXPECT_NEAR(c.duration, c.expected_duration, 0.01 * c.expected_duration);
 }
@@ -79,6 +89,7 @@ TEST_P(Restitution, UnequalGrains) {
 TEST_P(Restitution, GrainWall) {
   const double eps = GetParam();
   const Collision c = grain_wall(eps, 1e-3, 0.5);
+  report(eps, c);
   EXPECT_NEAR(c.restitution, eps, 0.01 * eps);
   EXPECT_NEAR(c.duration, c.expected_duration, 0.01 * c.expected_duration);
 }
@@ -114,6 +125,7 @@ TEST(Restitution, ElasticBouncesConserveEnergy) {
     in_contact = now;
     if (!now) worst = std::max(worst, std::abs(energy() - e0) / e0);
   }
+  std::printf("20 elastic bounces: max |E - E0| / E0 = %.3e\n", worst);
   EXPECT_LT(worst, 1e-6) << "after " << bounces << " bounces";
 }
 
