@@ -68,11 +68,18 @@ Scenario bench_scenario(std::size_t grains, const std::string& cache) {
   s.bed.size.r_min = 4.5e-3;
   s.bed.size.r_max = 5.5e-3;
   s.bed.region.kind = BedRegion::Kind::kBox;
+  // a random packing, as the peers' beds: cubic fill, settled on a spring 4x stiffer (half the
+  // step) because grains fall ~0.5 m; the timed run then uses k_n = 2e4 N/m
+  s.bed.region.lattice = BedRegion::Lattice::kCubic;
+  s.bed.settle_stiffness_factor = 4.0;
   s.bed.region.lo = Vec3::Zero();
   s.bed.region.hi = Vec3(side, side, 5.0);
   s.bed.gap = 0.0;
-  s.bed.settle_time_max = 0.6;  // s: from the FCC fill the bed is at rest well before
+  s.bed.settle_time_max = 1.2;  // s
   s.bed.save = cache + "/bed_" + std::to_string(grains) + ".h5";
+  // what the cached bed depends on beyond k_n, dt and skin (scenario files get this from TOML)
+  s.bed_inputs = "bench v2: uniform 4.5-5.5 mm, cubic fill, settle stiffness x4, N = " +
+                 std::to_string(grains);
   s.duration = 1.0;
   return s;
 }
@@ -90,7 +97,8 @@ int command_bench(const BenchOptions& o) {
   });
   settle_line.finish();
   Simulation& sim = *setup.sim;
-  for (int k = 0; k < 50; ++k) sim.step();  // warm up caches and lists
+  // untimed: warm up caches and lists, and let the bed settled on the stiffer spring relax
+  for (int k = 0; k < 2000; ++k) sim.step();
   sim.profile().reset();
   const auto rebuilds0 = sim.neighbours().rebuilds;
   double contacts = 0;

@@ -79,12 +79,14 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
     lo = region.base_center - Vec3(region.radius, region.radius, 0);
     hi = region.base_center + Vec3(region.radius, region.radius, region.height);
   }
-  // Face-centred cubic sites (nearest-neighbour distance = spacing) inside the region, at least
-  // r_max from its boundary, bottom layer first: a packing fraction of 0.74 (d/spacing)^3, close
-  // to that of the settled bed, so grains fall little while settling.
+  // Lattice sites (nearest-neighbour distance = spacing) inside the region, at least r_max from
+  // its boundary, bottom layer first (see BedRegion::Lattice for the choice of lattice).
   std::vector<Vec3> sites;
-  const double a = spacing * std::sqrt(2.0);  // cube edge
-  const Vec3 basis[4] = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
+  const bool fcc = region.lattice == BedRegion::Lattice::kFcc;
+  const double a = fcc ? spacing * std::sqrt(2.0) : spacing;  // cube edge
+  const Vec3 fcc_basis[4] = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
+  const std::vector<Vec3> basis = fcc ? std::vector<Vec3>(fcc_basis, fcc_basis + 4)
+                                      : std::vector<Vec3>{Vec3::Zero()};
   const Vec3 room = hi - lo - Vec3::Constant(2 * r_max);
   if (room.minCoeff() >= 0) {
     const int nx = static_cast<int>(std::floor(room.x() / a)) + 1;

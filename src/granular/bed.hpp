@@ -26,6 +26,11 @@ struct SizeDistribution {
 
 struct BedRegion {
   enum class Kind { kBox, kCylinder } kind = Kind::kBox;
+  // Fill lattice. Simple cubic (packing 0.52 (d/spacing)^3) collapses as it settles and gives a
+  // random packing; face-centred cubic (0.74 (d/spacing)^3) hardly falls, settles fast, but a
+  // nearly monodisperse bed keeps its crystal order (measured: an impactor into the FCC-filled
+  // impact bed stopped at 4.6 mm, into the cubic-filled one at 18 mm).
+  enum class Lattice { kCubic, kFcc } lattice = Lattice::kCubic;
   Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  // m, box corners (hi.z is where filling may stop)
   Vec3 base_center = Vec3::Zero();            // m, cylinder: centre of the bottom
   double radius = 0;                          // m, cylinder

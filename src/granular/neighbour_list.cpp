@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <utility>
 
 namespace regolith {
 
@@ -203,6 +205,91 @@ void NeighbourList::rebuild(const Particles& p, int threads) {
   partner.swap(new_partner);
   history.swap(new_history);
   reference_position = p.position;
+}
+
+}  // namespace regolith
+
+namespace regolith {
+
+namespace {
+
+// Spreads the low 21 bits of x so that two zero bits separate each (Morton interleave).
+std::uint64_t spread3(std::uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> sort_spatially(Particles& p, double skin,
+                                          std::vector<std::uint32_t>& row_start,
+                                          std::vector<std::uint32_t>& partner,
+                                          std::vector<ContactHistory>& history) {
+  const std::size_t n = p.size();
+  std::vector<std::uint32_t> perm(n);
+  if (n == 0) return perm;
+  // history by pair of ids, from the old rows
+  std::map<std::pair<std::int64_t, std::int64_t>, ContactHistory> by_ids;
+  if (row_start.size() == n + 1)
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+        const std::int64_t a = p.id[i], b = p.id[partner[k]];
+        const ContactHistory& h = history[k];
+        if (h.tangential_spring.squaredNorm() + h.rolling_spring.squaredNorm() +
+                h.twisting_spring * h.twisting_spring >
+            0)
+          by_ids[{std::min(a, b), std::max(a, b)}] = h;
+      }
+  Vec3 lo = p.position[0];
+  double r_max = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    lo = lo.cwiseMin(p.position[i]);
+    r_max = std::max(r_max, p.radius[i]);
+  }
+  const double cell = 2 * r_max;
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 c = (p.position[i] - lo) / cell;
+    key[i] = spread3(std::uint64_t(c.x())) | spread3(std::uint64_t(c.y())) << 1 |
+             spread3(std::uint64_t(c.z())) << 2;
+    perm[i] = static_cast<std::uint32_t>(i);
+  }
+  std::stable_sort(perm.begin(), perm.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  Particles q;
+  q.reserve(n);
+  for (std::uint32_t k : perm) {
+    q.position.push_back(p.position[k]);
+    q.velocity.push_back(p.velocity[k]);
+    q.spin.push_back(p.spin[k]);
+    q.force.push_back(p.force[k]);
+    q.torque.push_back(p.torque[k]);
+    q.radius.push_back(p.radius[k]);
+    q.mass.push_back(p.mass[k]);
+    q.inv_mass.push_back(p.inv_mass[k]);
+    q.inv_inertia.push_back(p.inv_inertia[k]);
+    q.material.push_back(p.material[k]);
+    q.id.push_back(p.id[k]);
+  }
+  p = std::move(q);
+  NeighbourList nl;
+  nl.configure(p.radius, skin);
+  nl.rebuild(p, 1);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+      const std::int64_t a = p.id[i], b = p.id[nl.partner[k]];
+      auto it = by_ids.find({std::min(a, b), std::max(a, b)});
+      if (it != by_ids.end()) nl.history[k] = it->second;
+    }
+  row_start = std::move(nl.row_start);
+  partner = std::move(nl.partner);
+  history = std::move(nl.history);
+  return perm;
 }
 
 }  // namespace regolith

@@ -50,3 +50,16 @@ class NeighbourList {
 };
 
 }  // namespace regolith
+
+namespace regolith {
+
+// Reorders grains along a Morton (Z-order) curve of grid cells so that grains close in space are
+// close in memory: the contact pass then reads partners from cache. `row_start`, `partner` and
+// `history` (CSR by owner, as NeighbourList) are rebuilt for the new order; each pair keeps its
+// history (matched by grain ids). Returns the permutation: new slot k holds old slot perm[k].
+std::vector<std::uint32_t> sort_spatially(Particles& p, double skin,
+                                          std::vector<std::uint32_t>& row_start,
+                                          std::vector<std::uint32_t>& partner,
+                                          std::vector<ContactHistory>& history);
+
+}  // namespace regolith

@@ -190,6 +190,10 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
                      "energy per grain, above the target %g J: it is not fully at rest\n",
                      s.bed.settle_time_max, ke, threshold);
       start = settle.checkpoint(fingerprint);
+      // grains fall and mix while settling: put them back in spatial order for the run
+      sort_spatially(start.particles, start.skin, start.row_start, start.partner, start.history);
+      start.reference_position = start.particles.position;
+      start.walls.clear();  // their slots are stale; the run rebuilds the wall lists
       grains = start.particles;
       have_start = true;
       for (auto& v : grains.velocity) v.setZero();

@@ -3,6 +3,7 @@
 // 2 threads; and history survives a rebuild.
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
 #include <set>
 #include <utility>
@@ -92,6 +93,43 @@ TEST(NeighbourList, HistorySurvivesRebuild) {
       ++carried;
     }
   EXPECT_GT(carried, 100u);
+}
+
+TEST(NeighbourList, SpatialSortKeepsPairsAndHistory) {
+  Particles p = random_bed(1200, 0.5e-2, 1.5e-2, false, 5);
+  const double skin = 0.2e-2;
+  NeighbourList nl;
+  nl.configure(p.radius, skin);
+  nl.rebuild(p, 1);
+  // tag each pair's history with its ids
+  std::map<std::pair<std::int64_t, std::int64_t>, double> tag;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+      const auto a = p.id[i], b = p.id[nl.partner[k]];
+      nl.history[k].twisting_spring = double(std::min(a, b)) * 1e5 + double(std::max(a, b));
+      tag[{std::min(a, b), std::max(a, b)}] = nl.history[k].twisting_spring;
+    }
+  std::vector<std::uint32_t> rows = nl.row_start, partners = nl.partner;
+  std::vector<ContactHistory> hist = nl.history;
+  const Particles before = p;
+  const auto perm = sort_spatially(p, skin, rows, partners, hist);
+  // same grains, permuted; spatial neighbours close in memory
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    ASSERT_EQ(p.id[k], before.id[perm[k]]);
+    ASSERT_EQ(p.position[k], before.position[perm[k]]);
+  }
+  NeighbourList fresh;
+  fresh.row_start = rows;
+  fresh.partner = partners;
+  EXPECT_EQ(listed(fresh, p.size()), brute_force(p, skin));
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t k = rows[i]; k < rows[i + 1]; ++k) {
+      const auto a = p.id[i], b = p.id[partners[k]];
+      ASSERT_EQ(hist[k].twisting_spring, tag.at({std::min(a, b), std::max(a, b)}));
+      ++checked;
+    }
+  EXPECT_EQ(checked, tag.size());
 }
 
 }  // namespace
