@@ -85,8 +85,17 @@ PassStats pair_pass(Particles& p, NeighbourList& list, const PassContext& ctx,
     const int t = omp_get_thread_num();
     Vec3* force = t == 0 ? p.force.data() : force_buffer[t].data();
     Vec3* torque = t == 0 ? p.torque.data() : torque_buffer[t].data();
-    const PassStats st =
-        pair_rows<TM, RM, WM>(p, list, ctx, n * t / nt, n * (t + 1) / nt, force, torque);
+    // split the rows so that each thread gets the same number of list entries (fixed for a
+    // given list and thread count: deterministic)
+    auto split = [&](int k) -> std::size_t {
+      if (k == 0) return 0;
+      if (k == nt) return n;
+      const std::uint64_t target = std::uint64_t(list.row_start[n]) * k / nt;
+      return std::size_t(std::lower_bound(list.row_start.begin(), list.row_start.begin() + n,
+                                          std::uint32_t(target)) -
+                         list.row_start.begin());
+    };
+    const PassStats st = pair_rows<TM, RM, WM>(p, list, ctx, split(t), split(t + 1), force, torque);
     contacts += st.contacts;
     max_ratio = std::max(max_ratio, st.max_overlap_ratio);
   }
