@@ -84,9 +84,10 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
   std::vector<Vec3> sites;
   const bool fcc = region.lattice == BedRegion::Lattice::kFcc;
   const double a = fcc ? spacing * std::sqrt(2.0) : spacing;  // cube edge
-  const Vec3 fcc_basis[4] = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
-  const std::vector<Vec3> basis = fcc ? std::vector<Vec3>(fcc_basis, fcc_basis + 4)
-                                      : std::vector<Vec3>{Vec3::Zero()};
+  const Vec3 fcc_basis[4] = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5),
+                             Vec3(0, 0.5, 0.5)};
+  const std::vector<Vec3> basis =
+      fcc ? std::vector<Vec3>(fcc_basis, fcc_basis + 4) : std::vector<Vec3>{Vec3::Zero()};
   const Vec3 room = hi - lo - Vec3::Constant(2 * r_max);
   if (room.minCoeff() >= 0) {
     const int nx = static_cast<int>(std::floor(room.x() / a)) + 1;

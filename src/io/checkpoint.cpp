@@ -29,9 +29,9 @@
 namespace regolith {
 namespace {
 
+using hdf5::hdf5_error_text;
 using hdf5::Hid;
 using hdf5::QuietHdf5Errors;
-using hdf5::hdf5_error_text;
 using hdf5::string_type;
 
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
@@ -42,7 +42,6 @@ constexpr int kCheckpointVersion = 1;
 constexpr hsize_t kHistoryWidth = 7;
 // Upper bound on one chunk: HDF5 limits chunks to 4 GiB, and the checksum is per chunk.
 constexpr hsize_t kMaxChunkBytes = hsize_t(8) << 20;
-
 
 std::vector<double> pack_history(const std::vector<ContactHistory>& h) {
   std::vector<double> out;

@@ -34,9 +34,9 @@
 namespace regolith {
 namespace {
 
+using hdf5::hdf5_error_text;
 using hdf5::Hid;
 using hdf5::QuietHdf5Errors;
-using hdf5::hdf5_error_text;
 using hdf5::string_type;
 
 // Position, velocity and spin are written straight from std::vector<Vec3>: that needs three

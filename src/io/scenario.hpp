@@ -69,7 +69,7 @@ struct ProbeSpec {
 struct Scenario {
   std::filesystem::path path;
   std::string name;
-  std::string resolved_toml;    // after --set overrides
+  std::string resolved_toml;  // after --set overrides
   // Everything a settled bed depends on, as resolved TOML: [materials], [contact], [timestep],
   // [[walls]], [grains.bed] and the gravity. A cached bed is reused only when this matches.
   std::string bed_inputs;

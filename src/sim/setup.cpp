@@ -114,7 +114,8 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
       if (m >= s.materials.size())
         throw InputError(s.path.string(), "grains.checkpoint", s.grains_checkpoint,
                          "the checkpoint's grains use material #" + std::to_string(m) +
-                             " but the scenario defines only " + std::to_string(s.materials.size()) +
+                             " but the scenario defines only " +
+                             std::to_string(s.materials.size()) +
                              " (materials are numbered in alphabetical order of their names)");
   }
 
@@ -185,10 +186,11 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
         }
       }
       if (!(ke < threshold))
-        std::fprintf(stderr,
-                     "warning: the bed reached grains.bed.settle.time_max = %g s with %g J of kinetic "
-                     "energy per grain, above the target %g J: it is not fully at rest\n",
-                     s.bed.settle_time_max, ke, threshold);
+        std::fprintf(
+            stderr,
+            "warning: the bed reached grains.bed.settle.time_max = %g s with %g J of kinetic "
+            "energy per grain, above the target %g J: it is not fully at rest\n",
+            s.bed.settle_time_max, ke, threshold);
       start = settle.checkpoint(fingerprint);
       // grains fall and mix while settling: put them back in spatial order for the run
       sort_spatially(start.particles, start.skin, start.row_start, start.partner, start.history);
