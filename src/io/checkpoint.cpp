@@ -67,43 +67,15 @@ std::vector<ContactHistory> unpack_history(const std::vector<double>& d) {
 
 // ---- writing ---------------------------------------------------------------------------------
 
-class Writer {
+class Writer : public hdf5::CheckedWriter {
  public:
-  explicit Writer(std::filesystem::path path) : path_(std::move(path)) {}
-
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::runtime_error(path_.string() + ": writing checkpoint: " + what + ": " +
-                             hdf5_error_text());
-  }
-  void check(herr_t status, const std::string& what) const {
-    if (status < 0) fail(what);
-  }
-  Hid checked(hid_t id, herr_t (*close)(hid_t), const std::string& what) const {
-    if (id < 0) fail(what);
-    return Hid(id, close);
+  explicit Writer(std::filesystem::path path) : path_(std::move(path)) {
+    context = path_.string() + ": writing checkpoint";
   }
 
   Hid group(hid_t loc, const std::string& name) const {
     return checked(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                    "create group " + name);
-  }
-
-  void string_attribute(hid_t obj, const char* name, const std::string& value) const {
-    Hid type = string_type(value.size());
-    Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace");
-    Hid attr = checked(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-                       std::string("create attribute ") + name);
-    const std::string padded = value.empty() ? std::string(1, '\0') : value;
-    check(H5Awrite(attr, type, padded.data()), std::string("write attribute ") + name);
-  }
-
-  template <class T>
-  void scalar_attribute(hid_t obj, const char* name, hid_t file_type, hid_t mem_type,
-                        T value) const {
-    Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace");
-    Hid attr = checked(H5Acreate2(obj, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-                       std::string("create attribute ") + name);
-    check(H5Awrite(attr, mem_type, &value), std::string("write attribute ") + name);
   }
 
   // A dataset of shape (rows) or (rows, width), checksummed when it holds data.
@@ -125,7 +97,7 @@ class Writer {
                 H5Dclose, "create dataset " + name);
     if (rows > 0)
       check(H5Dwrite(dset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
-    string_attribute(dset, "unit", unit);
+    write_string_attribute(dset, "unit", unit);
   }
 
   void vec3s(hid_t loc, const std::string& name, const std::vector<Vec3>& v,
@@ -155,12 +127,12 @@ class Writer {
     Hid file = checked(H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose,
                        "create file");
 
-    scalar_attribute<int>(file, "regolith_checkpoint_version", H5T_STD_I32LE, H5T_NATIVE_INT,
-                          kCheckpointVersion);
-    string_attribute(file, "regolith_version", REGOLITH_VERSION);
-    scalar_attribute<double>(file, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, s.time);
-    scalar_attribute<std::int64_t>(file, "step", H5T_STD_I64LE, H5T_NATIVE_INT64, s.step);
-    scalar_attribute<int>(file, "threads", H5T_STD_I32LE, H5T_NATIVE_INT, s.threads);
+    write_scalar_attribute<int>(file, "regolith_checkpoint_version", H5T_STD_I32LE, H5T_NATIVE_INT,
+                                kCheckpointVersion);
+    write_string_attribute(file, "regolith_version", REGOLITH_VERSION);
+    write_scalar_attribute<double>(file, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, s.time);
+    write_scalar_attribute<std::int64_t>(file, "step", H5T_STD_I64LE, H5T_NATIVE_INT64, s.step);
+    write_scalar_attribute<int>(file, "threads", H5T_STD_I32LE, H5T_NATIVE_INT, s.threads);
     {
       Hid type = string_type(s.scenario_toml.size());
       Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace");
@@ -169,7 +141,7 @@ class Writer {
                   H5Dclose, "create dataset scenario");
       const std::string text = s.scenario_toml.empty() ? std::string(1, '\0') : s.scenario_toml;
       check(H5Dwrite(dset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.data()), "write scenario");
-      string_attribute(dset, "unit", "");
+      write_string_attribute(dset, "unit", "");
     }
 
     {
@@ -190,9 +162,9 @@ class Writer {
     }
     {
       Hid g = group(file, "neighbours");
-      scalar_attribute<double>(g, "skin", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, s.skin);
-      scalar_attribute<double>(g, "last_rebuild_time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
-                               s.last_rebuild_time);
+      write_scalar_attribute<double>(g, "skin", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, s.skin);
+      write_scalar_attribute<double>(g, "last_rebuild_time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                                     s.last_rebuild_time);
       vec3s(g, "reference_position", s.reference_position, "m");
       uint32s(g, "row_start", s.row_start);
       uint32s(g, "partner", s.partner);
@@ -201,25 +173,25 @@ class Writer {
     {
       // Walls and extras by index: their names may hold '/' or '.', which HDF5 names cannot.
       Hid g = group(file, "walls");
-      scalar_attribute<std::int64_t>(g, "count", H5T_STD_I64LE, H5T_NATIVE_INT64,
-                                     std::int64_t(s.walls.size()));
+      write_scalar_attribute<std::int64_t>(g, "count", H5T_STD_I64LE, H5T_NATIVE_INT64,
+                                           std::int64_t(s.walls.size()));
       for (std::size_t i = 0; i < s.walls.size(); ++i) {
         Hid w = group(g, std::to_string(i));
-        string_attribute(w, "wall_name", s.walls[i].wall_name);
+        write_string_attribute(w, "wall_name", s.walls[i].wall_name);
         uint32s(w, "grain", s.walls[i].grain);
         history(w, "history", s.walls[i].history);
       }
     }
     {
       Hid g = group(file, "extra");
-      scalar_attribute<std::int64_t>(g, "count", H5T_STD_I64LE, H5T_NATIVE_INT64,
-                                     std::int64_t(s.extra.size()));
+      write_scalar_attribute<std::int64_t>(g, "count", H5T_STD_I64LE, H5T_NATIVE_INT64,
+                                           std::int64_t(s.extra.size()));
       std::size_t i = 0;
       for (const auto& [name, values] : s.extra) {
         const std::string key = std::to_string(i++);
         doubles(g, key, values, "");
         Hid d = checked(H5Dopen2(g, key.c_str(), H5P_DEFAULT), H5Dclose, "open extra " + key);
-        string_attribute(d, "name", name);
+        write_string_attribute(d, "name", name);
       }
     }
     check(H5Fclose(file.release()), "close file");

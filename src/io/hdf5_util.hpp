@@ -4,6 +4,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -86,5 +87,38 @@ inline Hid string_type(std::size_t size) {
   H5Tset_cset(t, H5T_CSET_UTF8);
   return t;
 }
+
+// Error context and attribute writers shared by the run file and checkpoint writers: every
+// failure names `context` (the file, and what was being written) and HDF5's own message.
+struct CheckedWriter {
+  std::string context;
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error(context + ": " + what + ": " + hdf5_error_text());
+  }
+  void check(herr_t status, const std::string& what) const {
+    if (status < 0) fail(what);
+  }
+  Hid checked(hid_t id, herr_t (*close)(hid_t), const std::string& what) const {
+    if (id < 0) fail(what);
+    return Hid(id, close);
+  }
+  void write_string_attribute(hid_t obj, const char* name, const std::string& value) const {
+    Hid type = string_type(value.size());
+    Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace");
+    Hid attr = checked(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                       std::string("create attribute ") + name);
+    const std::string padded = value.empty() ? std::string(1, '\0') : value;
+    check(H5Awrite(attr, type, padded.data()), std::string("write attribute ") + name);
+  }
+  template <class T>
+  void write_scalar_attribute(hid_t obj, const char* name, hid_t file_type, hid_t mem_type,
+                              T value) const {
+    Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace");
+    Hid attr = checked(H5Acreate2(obj, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                       std::string("create attribute ") + name);
+    check(H5Awrite(attr, mem_type, &value), std::string("write attribute ") + name);
+  }
+};
 
 }  // namespace regolith::hdf5

@@ -135,7 +135,7 @@ void validate_columns(const std::vector<TimeSeriesColumn>& columns) {
 
 // ---------------------------------------------------------------------------------------------
 
-struct RunOutput::Impl {
+struct RunOutput::Impl : hdf5::CheckedWriter {
   std::filesystem::path h5_path, xdmf_path, csv_path;
   std::string h5_name;  // file name only: the XDMF file refers to it relative to itself
   std::vector<TimeSeriesColumn> columns;
@@ -160,35 +160,6 @@ struct RunOutput::Impl {
 
   ~Impl() {
     if (csv != nullptr) std::fclose(csv);
-  }
-
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::runtime_error(h5_path.string() + ": " + what + ": " + hdf5_error_text());
-  }
-  void check(herr_t status, const std::string& what) const {
-    if (status < 0) fail(what);
-  }
-  Hid checked(hid_t id, herr_t (*close)(hid_t), const std::string& what) const {
-    if (id < 0) fail(what);
-    return Hid(id, close);
-  }
-
-  void write_string_attribute(hid_t obj, const char* name, const std::string& value) const {
-    Hid type = string_type(value.size());
-    Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace");
-    Hid attr = checked(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-                       std::string("create attribute ") + name);
-    const std::string padded = value.empty() ? std::string(1, '\0') : value;
-    check(H5Awrite(attr, type, padded.data()), std::string("write attribute ") + name);
-  }
-
-  template <class T>
-  void write_scalar_attribute(hid_t obj, const char* name, hid_t file_type, hid_t mem_type,
-                              T value) const {
-    Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, "create dataspace");
-    Hid attr = checked(H5Acreate2(obj, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-                       std::string("create attribute ") + name);
-    check(H5Awrite(attr, mem_type, &value), std::string("write attribute ") + name);
   }
 
   void describe(hid_t obj, const std::string& unit, const std::string& description) const {
@@ -394,6 +365,7 @@ RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
   if (ec) throw std::runtime_error(dir.string() + ": cannot create directory: " + ec.message());
   o.h5_name = stem + ".h5";
   o.h5_path = dir / o.h5_name;
+  o.context = o.h5_path.string();
   o.xdmf_path = dir / (stem + ".xdmf");
   o.csv_path = dir / (stem + "_timeseries.csv");
   o.columns = std::move(columns);
