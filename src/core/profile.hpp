@@ -7,10 +7,21 @@
 
 namespace regolith {
 
-enum class Stage { kIntegrate, kWalls, kNeighbour, kContacts, kWallContacts, kOutput, kCount };
+enum class Stage {
+  kIntegrate,
+  kBodies,
+  kWalls,
+  kNeighbour,
+  kContacts,
+  kWallContacts,
+  kMeshContacts,
+  kOutput,
+  kCount
+};
 
 inline constexpr std::array<std::string_view, static_cast<int>(Stage::kCount)> kStageNames = {
-    "integrate", "walls", "neighbour", "contacts", "wall_contacts", "output"};
+    "integrate", "bodies",        "walls",         "neighbour",
+    "contacts",  "wall_contacts", "mesh_contacts", "output"};
 
 class Profile {
  public:

@@ -127,7 +127,7 @@ REGOLITH_FLATTEN PassStats wall_rows(Particles& p, const Wall& wall, WallContact
     c.relative_velocity =
         wall.velocity_at(contact_point) - p.velocity[i] - li * p.spin[i].cross(c.normal);
     c.relative_spin = p.spin[i] - wall.angular_velocity;
-    c.reduced_mass = p.mass[i];  // prescribed-motion wall: infinite mass
+    c.reduced_mass = p.mass[i] / (1.0 + p.mass[i] * wall.inv_mass);  // m M / (m + M)
     c.reduced_inertia = 1.0 / p.inv_inertia[i];
     c.effective_radius = li;
     const ContactResult res =
@@ -168,6 +168,95 @@ PassStats wall_pass(Particles& p, const Wall& wall, WallContactList& list, const
   return {contacts, max_ratio};
 }
 
+// Candidates [k0, k1) of one mesh wall's list: the contacts of each grain with the mesh
+// (walls/mesh_contact.hpp), each taking over the history of the slot its normal continues.
+template <TangentialModel TM, RollingModel RM, TwistingModel WM>
+REGOLITH_FLATTEN PassStats mesh_rows(Particles& p, const Wall& wall, MeshContactList& list,
+                                     const PassContext& ctx, std::size_t k0, std::size_t k1,
+                                     Vec3& fw, Vec3& tw) {
+  PassStats st;
+  const PairParams* wall_row = ctx.pair_table + wall.material;
+  const MeshGeometry& g = *wall.mesh;
+  const Mat3 to_local = wall.frame.transpose();
+  for (std::size_t k = k0; k < k1; ++k) {
+    const std::uint32_t i = list.grain[k];
+    const double ri = p.radius[i];
+    const Vec3 local = to_local * (p.position[i] - wall.origin);
+    MeshContactPoint mc[kMaxMeshContacts];
+    const int count = mesh_contacts(g, local, ri, list.cand.data() + list.cand_start[k],
+                                    list.cand_start[k + 1] - list.cand_start[k], mc);
+    auto& slots = list.slots[k];
+    std::array<MeshContactSlot, kMaxMeshContacts> next{};
+    bool taken[kMaxMeshContacts] = {false, false, false, false};
+    for (int m = 0; m < count; ++m) {
+      int best = -1;
+      double best_cos = 0.5;  // a contact continues a slot within 60 degrees
+      for (int s = 0; s < kMaxMeshContacts; ++s) {
+        if (taken[s] || slots[s].normal.isZero()) continue;
+        const double cs = slots[s].normal.dot(mc[m].normal);
+        if (cs > best_cos) {
+          best_cos = cs;
+          best = s;
+        }
+      }
+      next[m].normal = mc[m].normal;
+      if (best >= 0) {
+        taken[best] = true;
+        next[m].history = slots[best].history;
+      }
+      ContactHistory& h = next[m].history;
+      ContactKinematics c;
+      c.overlap = ri - mc[m].distance;
+      c.normal = wall.frame * mc[m].normal;
+      const double li = ri - 0.5 * c.overlap;
+      c.lever_i = li;
+      const Vec3 contact_point = p.position[i] + li * c.normal;
+      c.relative_velocity =
+          wall.velocity_at(contact_point) - p.velocity[i] - li * p.spin[i].cross(c.normal);
+      c.relative_spin = p.spin[i] - wall.angular_velocity;
+      c.reduced_mass = p.mass[i] / (1.0 + p.mass[i] * wall.inv_mass);
+      c.reduced_inertia = 1.0 / p.inv_inertia[i];
+      c.effective_radius = li;
+      const ContactResult res =
+          contact_kernel<TM, RM, WM>(wall_row[p.material[i] * ctx.n_materials], c, h, ctx.dt);
+      p.force[i] += res.force;
+      p.torque[i] += li * c.normal.cross(res.force) + res.couple;
+      fw -= res.force;
+      tw += (contact_point - wall.origin).cross(-res.force) - res.couple;
+      ++st.contacts;
+      st.max_overlap_ratio = std::max(st.max_overlap_ratio, c.overlap / ri);
+    }
+    slots = next;
+  }
+  return st;
+}
+
+template <TangentialModel TM, RollingModel RM, TwistingModel WM>
+PassStats mesh_pass(Particles& p, const Wall& wall, MeshContactList& list, const PassContext& ctx,
+                    Vec3& wall_force, Vec3& wall_torque) {
+  const std::size_t k_count = list.grain.size();
+  const int nt = std::max(1, ctx.threads);
+  Vec3 f_part[64], t_part[64];
+  std::int64_t contacts = 0;
+  double max_ratio = 0;
+#pragma omp parallel num_threads(nt) reduction(+ : contacts) reduction(max : max_ratio)
+  {
+    const int t = omp_get_thread_num();
+    Vec3 fw = Vec3::Zero(), tw = Vec3::Zero();
+    const PassStats st =
+        mesh_rows<TM, RM, WM>(p, wall, list, ctx, k_count * t / nt, k_count * (t + 1) / nt, fw, tw);
+    f_part[t] = fw;
+    t_part[t] = tw;
+    contacts += st.contacts;
+    max_ratio = std::max(max_ratio, st.max_overlap_ratio);
+  }
+  for (int t = 0; t < nt; ++t) {
+    wall_force += f_part[t];
+    wall_torque += t_part[t];
+  }
+  return {contacts, max_ratio};
+}
+
 // The dispatch table: [tangential][rolling][twisting], written out as a literal.
 #define REGOLITH_TABLE(Fn)                                                                       \
   {                                                                                              \
@@ -197,11 +286,15 @@ PassStats wall_pass(Particles& p, const Wall& wall, WallContactList& list, const
 
 const PairPass kPairPasses[2][3][3] = REGOLITH_TABLE(pair_pass);
 const WallPass kWallPasses[2][3][3] = REGOLITH_TABLE(wall_pass);
+const MeshPass kMeshPasses[2][3][3] = REGOLITH_TABLE(mesh_pass);
 
 #undef REGOLITH_TABLE
 
 }  // namespace
 
+MeshPass mesh_pass_for(const ContactModelChoice& m) {
+  return kMeshPasses[int(m.tangential)][int(m.rolling)][int(m.twisting)];
+}
 PairPass pair_pass_for(const ContactModelChoice& m) {
   return kPairPasses[int(m.tangential)][int(m.rolling)][int(m.twisting)];
 }

@@ -37,7 +37,12 @@ using PairPass = PassStats (*)(Particles& grains, NeighbourList& list, const Pas
 using WallPass = PassStats (*)(Particles& grains, const Wall& wall, WallContactList& list,
                                const PassContext& ctx, Vec3& wall_force, Vec3& wall_torque);
 
+// Grain-mesh contacts of one mesh wall over its candidate list; as WallPass.
+using MeshPass = PassStats (*)(Particles& grains, const Wall& wall, MeshContactList& list,
+                               const PassContext& ctx, Vec3& wall_force, Vec3& wall_torque);
+
 PairPass pair_pass_for(const ContactModelChoice& models);
 WallPass wall_pass_for(const ContactModelChoice& models);
+MeshPass mesh_pass_for(const ContactModelChoice& models);
 
 }  // namespace regolith

@@ -34,12 +34,54 @@ Simulation::Simulation(Particles g, std::vector<Wall> w, std::vector<Material> m
   diag_.wall_torque.assign(walls.size(), Vec3::Zero());
 }
 
+void Simulation::attach_bodies(std::unique_ptr<RigidBodies> bodies) {
+  bodies_ = std::move(bodies);
+  const std::size_t nb = bodies_ ? bodies_->size() : 0;
+  body_force_.assign(nb, Vec3::Zero());
+  body_torque_.assign(nb, Vec3::Zero());
+  diag_.body_force.assign(nb, Vec3::Zero());
+  diag_.body_torque.assign(nb, Vec3::Zero());
+  body_com_ref_.assign(nb, Vec3::Zero());
+  body_rot_ref_.assign(nb, Mat3::Identity());
+  body_reach_.assign(nb, 0.0);
+  for (Wall& w : walls) {
+    if (w.body < 0) continue;
+    if (std::size_t(w.body) >= nb) throw std::logic_error("wall of a body that does not exist");
+    const BodySpec& b = bodies_->spec(w.body);
+    w.inv_mass = 1.0 / b.mass;
+    body_reach_[w.body] = std::max(body_reach_[w.body], (w.origin0 - b.com).norm() + w.extent());
+  }
+}
+
 void Simulation::initialize() {
   move_walls();
   neighbours_.rebuild(grains, settings_.threads);
   rebuild_wall_lists(grains, walls, settings_.skin, wall_lists_, settings_.threads);
+  rebuild_mesh_lists(grains, walls, settings_.skin, mesh_lists_, settings_.threads);
   last_rebuild_time_ = time_;
+  mark_body_poses();
   compute_forces();
+}
+
+void Simulation::mark_body_poses() {
+  for (std::size_t b = 0; bodies_ && b < bodies_->size(); ++b) {
+    body_com_ref_[b] = bodies_->com(b);
+    body_rot_ref_[b] = bodies_->rotation(b);
+  }
+}
+
+double Simulation::body_wall_displacement() const {
+  double d = 0;
+  for (std::size_t b = 0; bodies_ && b < bodies_->size(); ++b) {
+    const Mat3 turn = bodies_->rotation(b) * body_rot_ref_[b].transpose();
+    const double c = std::clamp(0.5 * (turn.trace() - 1.0), -1.0, 1.0);
+    const double angle = std::acos(c);
+    // a point at distance <= reach from the centre of mass moves by at most
+    // |d com| + 2 sin(angle/2) reach <= |d com| + angle reach
+    d = std::max(d, (bodies_->com(b) - body_com_ref_[b]).norm() +
+                        (angle > 0 ? angle * body_reach_[b] : 0.0));
+  }
+  return d;
 }
 
 // One step, as data flows (leapfrog kick-drift-kick, as pkdgrav; thesis Sec. 1.3):
@@ -47,20 +89,24 @@ void Simulation::step() {
   const double dt = settings_.dt;
   {
     ScopedStage s(profile_, Stage::kIntegrate);
-    kick(0.5 * dt);  // 1. half kick with the last forces
-    drift(dt);       // 2. drift positions
+    kick(0.5 * dt);  // 1. half kick with the last forces (grains and bodies)
+    drift(dt);       // 2. drift grain positions
+  }
+  if (bodies_) {
+    ScopedStage s(profile_, Stage::kBodies);
+    bodies_->drift(dt);  // 2b. Bullet advances the bodies: Euler's equations, joints, stops
   }
   time_ += dt;
   ++step_index_;
   {
     ScopedStage s(profile_, Stage::kWalls);
-    move_walls();  // 3. walls to their prescribed pose at the new time
+    move_walls();  // 3. walls to their prescribed pose, or their body's, at the new time
   }
   {
     ScopedStage s(profile_, Stage::kNeighbour);
     update_lists();  // 4. rebuild the lists only when the skin may have been closed
   }
-  compute_forces();  // 5. gravity, grain-grain and grain-wall contacts
+  compute_forces();  // 5. gravity, grain-grain, grain-wall and grain-mesh contacts; body sums
   {
     ScopedStage s(profile_, Stage::kIntegrate);
     kick(0.5 * dt);  // 6. second half kick with the new forces
@@ -87,6 +133,8 @@ void Simulation::kick(double h) {
     w[i] +=
         (h * grains.inv_inertia[i]) * t[i];  // solid sphere: isotropic inertia, no gyroscopic term
   }
+  for (std::size_t b = 0; bodies_ && b < bodies_->size(); ++b)
+    bodies_->kick(b, h * body_force_[b], h * body_torque_[b]);
 }
 
 void Simulation::drift(double dt) {
@@ -110,17 +158,28 @@ void Simulation::drift(double dt) {
 }
 
 void Simulation::move_walls() {
-  for (Wall& w : walls) w.move_to(time_);
+  for (Wall& w : walls) {
+    if (w.body < 0) {
+      w.move_to(time_);
+    } else {
+      const std::size_t b = w.body;
+      w.place(bodies_->spec(b).com, bodies_->com(b), bodies_->rotation(b), bodies_->velocity(b),
+              bodies_->spin(b));
+    }
+  }
 }
 
 void Simulation::update_lists() {
-  double wall_move = 0;
+  double wall_move = body_wall_displacement();
   for (const Wall& w : walls)
-    wall_move = std::max(wall_move, w.displacement_bound(last_rebuild_time_, time_));
+    if (w.body < 0)
+      wall_move = std::max(wall_move, w.displacement_bound(last_rebuild_time_, time_));
   if (!neighbours_.needs_rebuild(grains, wall_move)) return;
   neighbours_.rebuild(grains, settings_.threads);
   rebuild_wall_lists(grains, walls, settings_.skin, wall_lists_, settings_.threads);
+  rebuild_mesh_lists(grains, walls, settings_.skin, mesh_lists_, settings_.threads);
   last_rebuild_time_ = time_;
+  mark_body_poses();
 }
 
 void Simulation::compute_forces() {
@@ -151,23 +210,51 @@ void Simulation::compute_forces() {
     diag_.contacts = ps.contacts;
     diag_.max_overlap_ratio = ps.max_overlap_ratio;
   }
-  {
-    ScopedStage s(profile_, Stage::kWallContacts);
+  diag_.wall_contacts = 0;
+  // Analytic walls, then meshes (timed apart: the mesh share is what the mesh benchmark reports).
+  for (const bool meshes : {false, true}) {
+    ScopedStage s(profile_, meshes ? Stage::kMeshContacts : Stage::kWallContacts);
     const WallPass pass = wall_pass_for(settings_.models);
-    diag_.wall_contacts = 0;
+    const MeshPass mesh_pass = mesh_pass_for(settings_.models);
     for (std::size_t w = 0; w < walls.size(); ++w) {
+      if ((walls[w].shape == WallShape::kMesh) != meshes) continue;
       diag_.wall_force[w].setZero();
       diag_.wall_torque[w].setZero();
-      const PassStats ws =
-          pass(grains, walls[w], wall_lists_[w], ctx, diag_.wall_force[w], diag_.wall_torque[w]);
+      const PassStats ws = meshes ? mesh_pass(grains, walls[w], mesh_lists_[w], ctx,
+                                              diag_.wall_force[w], diag_.wall_torque[w])
+                                  : pass(grains, walls[w], wall_lists_[w], ctx, diag_.wall_force[w],
+                                         diag_.wall_torque[w]);
       diag_.wall_contacts += ws.contacts;
       diag_.max_overlap_ratio = std::max(diag_.max_overlap_ratio, ws.max_overlap_ratio);
     }
   }
+  if (bodies_) {
+    ScopedStage s(profile_, Stage::kBodies);
+    // Each body: its walls' contact forces in wall order (deterministic), the torque moved from
+    // each wall's origin to the centre of mass; then gravity and the joints' axial forces.
+    for (std::size_t b = 0; b < bodies_->size(); ++b) {
+      diag_.body_force[b].setZero();
+      diag_.body_torque[b].setZero();
+    }
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      const int b = walls[w].body;
+      if (b < 0) continue;
+      diag_.body_force[b] += diag_.wall_force[w];
+      diag_.body_torque[b] +=
+          diag_.wall_torque[w] + (walls[w].origin - bodies_->com(b)).cross(diag_.wall_force[w]);
+    }
+    for (std::size_t b = 0; b < bodies_->size(); ++b) {
+      const BodySpec& spec = bodies_->spec(b);
+      body_force_[b] = diag_.body_force[b] +
+                       (spec.gravity ? spec.mass * settings_.gravity : Vec3::Zero().eval());
+      body_torque_[b] = diag_.body_torque[b];
+    }
+    bodies_->add_joint_forces(body_force_);
+  }
 }
 
 double Simulation::kinetic_energy() const {
-  double e = 0;
+  double e = bodies_ ? bodies_->kinetic_energy() : 0.0;
   for (std::size_t i = 0; i < grains.size(); ++i)
     e += 0.5 * grains.mass[i] * grains.velocity[i].squaredNorm() +
          0.5 / grains.inv_inertia[i] * grains.spin[i].squaredNorm();
@@ -222,6 +309,8 @@ void Simulation::restore(const CheckpointState& s) {
   } else {
     // A bed reused under other walls: grain-grain history is kept, wall lists start afresh.
     rebuild_wall_lists(grains, walls, settings_.skin, wall_lists_, settings_.threads);
+    rebuild_mesh_lists(grains, walls, settings_.skin, mesh_lists_, settings_.threads);
+    mark_body_poses();
     compute_forces();
   }
 }

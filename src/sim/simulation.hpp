@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "granular/neighbour_list.hpp"
 #include "granular/particles.hpp"
 #include "io/checkpoint.hpp"
+#include "rigid/rigid_bodies.hpp"
 #include "walls/wall.hpp"
 #include "walls/wall_contacts.hpp"
 
@@ -33,6 +35,8 @@ struct StepDiagnostics {
   double max_overlap_ratio = 0;    // max over contacts of overlap / smaller radius
   std::vector<Vec3> wall_force;    // N, total force of grains on each wall
   std::vector<Vec3> wall_torque;   // N m, about each wall's current origin
+  std::vector<Vec3> body_force;    // N, grains' contact force on each rigid body
+  std::vector<Vec3> body_torque;   // N m, grains' contact torque about its centre of mass
 };
 
 class Simulation {
@@ -40,6 +44,9 @@ class Simulation {
   Simulation(Particles grains, std::vector<Wall> walls, std::vector<Material> materials,
              const ContactSettings& contact, const std::vector<MaterialPairOverride>& overrides,
              const SimulationSettings& settings);
+
+  // Makes walls with Wall::body >= 0 move with these rigid bodies (before initialize/restore).
+  void attach_bodies(std::unique_ptr<RigidBodies> bodies);
 
   // Places walls at `time`, builds the lists and computes the first forces.
   void initialize();
@@ -50,7 +57,12 @@ class Simulation {
   // One leapfrog kick-drift-kick step. Throws InstabilityError on NaN or runaway overlap.
   void step();
 
-  double kinetic_energy() const;  // J, translational + rotational
+  double kinetic_energy() const;  // J, translational + rotational, grains and bodies
+  const RigidBodies* bodies() const { return bodies_.get(); }
+  RigidBodies* bodies() { return bodies_.get(); }
+  // Force on each body at the last pass (N): contact + gravity + joints; and its torque (N m).
+  const std::vector<Vec3>& body_force() const { return body_force_; }
+  const std::vector<Vec3>& body_torque() const { return body_torque_; }
   double time() const { return time_; }
   std::int64_t step_index() const { return step_index_; }
   const SimulationSettings& settings() const { return settings_; }
@@ -70,12 +82,20 @@ class Simulation {
   void move_walls();
   void update_lists();
   void compute_forces();
+  double body_wall_displacement() const;  // m, bound on how far a body's wall moved since rebuild
+  void mark_body_poses();
 
   SimulationSettings settings_;
   std::vector<Material> materials_;
   std::vector<PairParams> pair_table_;
   NeighbourList neighbours_;
   std::vector<WallContactList> wall_lists_;
+  std::vector<MeshContactList> mesh_lists_;
+  std::unique_ptr<RigidBodies> bodies_;
+  std::vector<Vec3> body_force_, body_torque_;
+  std::vector<Vec3> body_com_ref_;  // body poses at the last list rebuild
+  std::vector<Mat3> body_rot_ref_;
+  std::vector<double> body_reach_;  // m, from the centre of mass to the farthest wall point
   double time_ = 0;
   double last_rebuild_time_ = 0;
   std::int64_t step_index_ = 0;

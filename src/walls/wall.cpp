@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "walls/mesh_contact.hpp"
+
 namespace regolith {
 
 void Wall::move_to(double t) {
@@ -104,6 +106,13 @@ SurfacePoint Wall::closest(const Vec3& x) const {
       }
       break;
     }
+    case WallShape::kMesh: {
+      const MeshContactPoint c = mesh_closest_point(*mesh, local);
+      sp.point = origin + frame * c.point;
+      sp.distance = c.distance;
+      sp.normal = frame * c.normal;
+      return sp;
+    }
   }
   const Vec3 d = sp.point - x;
   sp.distance = d.norm();
@@ -121,6 +130,8 @@ double Wall::extent() const {
       return std::max(std::hypot(rho0, z0), std::hypot(rho1, z1));
     case WallShape::kSphereShell:
       return shell_radius;
+    case WallShape::kMesh:
+      return mesh->centre.norm() + mesh->radius;
   }
   return std::numeric_limits<double>::infinity();
 }

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -17,7 +18,10 @@ enum class WallShape {
   kRectangle,     // finite thin plate, two-sided
   kAxisymmetric,  // surface of revolution of a segment (disk, annulus, cylinder, cone)
   kSphereShell,   // spherical shell
+  kMesh,          // triangle mesh (walls/mesh_contact.hpp), contacts by the mesh pass
 };
+
+struct MeshGeometry;
 
 // Which side of a surface grains may occupy. Two-sided surfaces push a grain away from
 // whichever side it touches; one-sided surfaces push a grain that crossed them back.
@@ -59,7 +63,13 @@ struct Wall {
   double half_length_1 = 0, half_length_2 = 0;  // m, rectangle half extents along e1, e2
   // Axisymmetric profile: segment from (rho0, z0) to (rho1, z1), rho radial, z along e3.
   double rho0 = 0, z0 = 0, rho1 = 0, z1 = 0;
-  double shell_radius = 0;  // m
+  double shell_radius = 0;                   // m
+  std::shared_ptr<const MeshGeometry> mesh;  // kMesh: triangles in the wall frame
+
+  // Rigid body the wall belongs to (index into the run's bodies), or -1 for a wall that follows
+  // `motion`. A body's walls are placed by `place` from the body's pose instead of `move_to`.
+  int body = -1;
+  double inv_mass = 0;  // 1/kg of the body, for the grain-wall reduced mass; 0 = infinite mass
 
   // Current pose and velocity field, set by `move_to(t)`.
   Vec3 origin = Vec3::Zero();
@@ -69,11 +79,20 @@ struct Wall {
 
   // Sets the pose at time t (analytic in t, so no drift accumulates over a long run).
   void move_to(double t);
+  // Sets the pose of a body's wall: the body has moved rigidly from its centre of mass com0 at
+  // t = 0 (where origin0, frame0 were given) to com, rotated by R, moving with v and spin w.
+  void place(const Vec3& com0, const Vec3& com, const Mat3& R, const Vec3& v, const Vec3& w) {
+    origin = com + R * (origin0 - com0);
+    frame = R * frame0;
+    linear_velocity = v + w.cross(origin - com);
+    angular_velocity = w;
+  }
   // Velocity of the wall material at a point (m/s).
   Vec3 velocity_at(const Vec3& x) const {
     return linear_velocity + angular_velocity.cross(x - origin);
   }
-  // Closest surface point to x in the current pose.
+  // Closest surface point to x in the current pose (a mesh: by visiting every triangle; the
+  // contact passes use the mesh's hierarchy instead).
   SurfacePoint closest(const Vec3& x) const;
   // Radius of a sphere about `origin` containing the surface (infinite for a plane).
   double extent() const;

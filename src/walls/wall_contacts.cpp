@@ -11,6 +11,10 @@ void rebuild_wall_lists(const Particles& p, const std::vector<Wall>& walls, doub
   const int nt = std::max(1, threads);
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const Wall& wall = walls[w];
+    if (wall.shape == WallShape::kMesh) {
+      lists[w] = {};
+      continue;
+    }
     std::vector<std::vector<std::uint32_t>> part(nt);
 #pragma omp parallel num_threads(nt)
     {
@@ -28,6 +32,54 @@ void rebuild_wall_lists(const Particles& p, const std::vector<Wall>& walls, doub
     for (std::size_t b = 0; b < fresh.grain.size() && a < old.grain.size(); ++b) {
       while (a < old.grain.size() && old.grain[a] < fresh.grain[b]) ++a;
       if (a < old.grain.size() && old.grain[a] == fresh.grain[b]) fresh.history[b] = old.history[a];
+    }
+    lists[w] = std::move(fresh);
+  }
+}
+
+void rebuild_mesh_lists(const Particles& p, const std::vector<Wall>& walls, double skin,
+                        std::vector<MeshContactList>& lists, int threads) {
+  lists.resize(walls.size());
+  const std::size_t n = p.size();
+  const int nt = std::max(1, threads);
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const Wall& wall = walls[w];
+    if (wall.shape != WallShape::kMesh) {
+      lists[w] = {};
+      continue;
+    }
+    const MeshGeometry& g = *wall.mesh;
+    struct Part {
+      std::vector<std::uint32_t> grain, count, cand;
+    };
+    std::vector<Part> part(nt);
+#pragma omp parallel num_threads(nt)
+    {
+      const int t = omp_get_thread_num();
+      Part& mine = part[t];
+      const std::size_t i0 = n * t / nt, i1 = n * (t + 1) / nt;
+      for (std::size_t i = i0; i < i1; ++i) {
+        const Vec3 local = wall.frame.transpose() * (p.position[i] - wall.origin);
+        const std::size_t before = mine.cand.size();
+        mesh_candidates(g, local, p.radius[i] + skin, mine.cand);
+        if (mine.cand.size() == before) continue;
+        mine.grain.push_back(std::uint32_t(i));
+        mine.count.push_back(std::uint32_t(mine.cand.size() - before));
+      }
+    }
+    MeshContactList fresh;
+    fresh.cand_start.push_back(0);
+    for (const Part& q : part) {
+      fresh.grain.insert(fresh.grain.end(), q.grain.begin(), q.grain.end());
+      fresh.cand.insert(fresh.cand.end(), q.cand.begin(), q.cand.end());
+      for (std::uint32_t c : q.count) fresh.cand_start.push_back(fresh.cand_start.back() + c);
+    }
+    fresh.slots.resize(fresh.grain.size());
+    const MeshContactList& old = lists[w];
+    std::size_t a = 0;
+    for (std::size_t b = 0; b < fresh.grain.size() && a < old.grain.size(); ++b) {
+      while (a < old.grain.size() && old.grain[a] < fresh.grain[b]) ++a;
+      if (a < old.grain.size() && old.grain[a] == fresh.grain[b]) fresh.slots[b] = old.slots[a];
     }
     lists[w] = std::move(fresh);
   }

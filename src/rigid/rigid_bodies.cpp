@@ -1,0 +1,296 @@
+#include "rigid/rigid_bodies.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+
+static_assert(sizeof(btScalar) == sizeof(double),
+              "regolith needs Bullet's double-precision build (pkg-config bullet-float64)");
+
+namespace regolith {
+
+namespace {
+
+btVector3 bt(const Vec3& v) {
+  return btVector3(v.x(), v.y(), v.z());
+}
+Vec3 eig(const btVector3& v) {
+  return Vec3(v.x(), v.y(), v.z());
+}
+btMatrix3x3 bt_matrix(const Mat3& m) {
+  return btMatrix3x3(m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1),
+                     m(2, 2));
+}
+Mat3 eig(const btMatrix3x3& m) {
+  Mat3 r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r(i, j) = m[i][j];
+  return r;
+}
+
+}  // namespace
+
+struct RigidBodies::Impl {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  btSphereShape shape{1.0};  // placeholder: Bullet's collision between bodies is off
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  std::vector<Mat3> principal0;  // principal axes at t = 0 (world), columns
+  std::vector<std::unique_ptr<btTypedConstraint>> constraints;
+  std::vector<Vec3> anchor_a, anchor_b;  // joint anchor in each body's principal frame
+  std::vector<Vec3> axis_a;              // prismatic axis in body a's principal frame
+  ~Impl() {
+    for (auto& c : constraints) world.removeConstraint(c.get());
+    for (auto& b : bodies) world.removeRigidBody(b.get());
+  }
+};
+
+RigidBodies::RigidBodies(std::vector<BodySpec> bodies, std::vector<JointSpec> joints)
+    : impl_(std::make_unique<Impl>()), specs_(std::move(bodies)), joints_(std::move(joints)) {
+  Impl& m = *impl_;
+  m.world.setGravity(btVector3(0, 0, 0));  // gravity is kicked with the contact forces
+  m.world.getSolverInfo().m_numIterations = 50;
+  for (const BodySpec& s : specs_) {
+    Eigen::SelfAdjointEigenSolver<Mat3> eig_solver(s.inertia);
+    Mat3 axes = eig_solver.eigenvectors();
+    if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+    const Vec3 moments = eig_solver.eigenvalues();
+    btRigidBody::btRigidBodyConstructionInfo info(s.mass, nullptr, &m.shape, bt(moments));
+    info.m_friction = 0;
+    auto body = std::make_unique<btRigidBody>(info);
+    btTransform t;
+    t.setBasis(bt_matrix(axes));
+    t.setOrigin(bt(s.com));
+    body->setCenterOfMassTransform(t);
+    body->setLinearVelocity(bt(s.velocity));
+    body->setAngularVelocity(bt(s.spin));
+    body->setDamping(0, 0);
+    body->setSleepingThresholds(0, 0);
+    body->setActivationState(DISABLE_DEACTIVATION);
+    // Euler's equations need the gyroscopic term; Bullet integrates none unless asked (DESIGN.md)
+    body->setFlags(BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
+    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+    m.world.addRigidBody(body.get(), 1, 0);  // collides with nothing
+    body->setGravity(btVector3(0, 0, 0));
+    m.principal0.push_back(axes);
+    m.bodies.push_back(std::move(body));
+  }
+  for (const JointSpec& j : joints_) {
+    btRigidBody* b = m.bodies[j.body_b].get();
+    btRigidBody* a = j.body_a >= 0 ? m.bodies[j.body_a].get() : nullptr;
+    auto local_frame = [&](int body, const Vec3& x_axis) {
+      // the joint frame (x along the axis, at the anchor) in a body's principal frame
+      Mat3 f;
+      Vec3 u = x_axis.normalized();
+      Vec3 helper = std::abs(u.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+      Vec3 v = u.cross(helper).normalized();
+      f.col(0) = u;
+      f.col(1) = v;
+      f.col(2) = u.cross(v);
+      btTransform t;
+      if (body < 0) {
+        t.setBasis(bt_matrix(f));
+        t.setOrigin(bt(j.anchor));
+      } else {
+        const Mat3& p0 = m.principal0[body];
+        t.setBasis(bt_matrix(Mat3(p0.transpose() * f)));
+        t.setOrigin(bt(Vec3(p0.transpose() * (j.anchor - specs_[body].com))));
+      }
+      return t;
+    };
+    const btTransform fb = local_frame(j.body_b, j.axis);
+    const btTransform fa = local_frame(j.body_a, j.axis);
+    std::unique_ptr<btTypedConstraint> c;
+    if (j.kind == JointKind::kFixed) {
+      btRigidBody& ra = a ? *a : btTypedConstraint::getFixedBody();
+      c = std::make_unique<btFixedConstraint>(ra, *b, fa, fb);
+    } else {
+      std::unique_ptr<btSliderConstraint> s;
+      if (a)
+        s = std::make_unique<btSliderConstraint>(*a, *b, fa, fb, true);
+      else
+        s = std::make_unique<btSliderConstraint>(*b, fb, false);
+      // Bullet's own linear limit is left free (lower > upper): the stops are Eq. 3.9 below.
+      s->setLowerLinLimit(1.0);
+      s->setUpperLinLimit(-1.0);
+      s->setLowerAngLimit(0.0);
+      s->setUpperAngLimit(0.0);
+      c = std::move(s);
+    }
+    m.world.addConstraint(c.get(), true);
+    m.constraints.push_back(std::move(c));
+    auto in_body = [&](int body, const Vec3& x) -> Vec3 {
+      if (body < 0) return x;
+      return m.principal0[body].transpose() * (x - specs_[body].com);
+    };
+    m.anchor_a.push_back(in_body(j.body_a, j.anchor));
+    m.anchor_b.push_back(in_body(j.body_b, j.anchor));
+    m.axis_a.push_back(j.body_a < 0 ? j.axis : Vec3(m.principal0[j.body_a].transpose() * j.axis));
+  }
+}
+
+RigidBodies::~RigidBodies() = default;
+
+Vec3 RigidBodies::com(std::size_t b) const {
+  return eig(impl_->bodies[b]->getCenterOfMassPosition());
+}
+Mat3 RigidBodies::rotation(std::size_t b) const {
+  return eig(impl_->bodies[b]->getCenterOfMassTransform().getBasis()) *
+         impl_->principal0[b].transpose();
+}
+Vec3 RigidBodies::velocity(std::size_t b) const {
+  return eig(impl_->bodies[b]->getLinearVelocity());
+}
+Vec3 RigidBodies::spin(std::size_t b) const {
+  return eig(impl_->bodies[b]->getAngularVelocity());
+}
+Mat3 RigidBodies::inertia_world(std::size_t b) const {
+  return rotation(b) * specs_[b].inertia * rotation(b).transpose();
+}
+
+void RigidBodies::kick(std::size_t b, const Vec3& impulse, const Vec3& angular_impulse) {
+  btRigidBody& body = *impl_->bodies[b];
+  body.applyCentralImpulse(bt(impulse));         // v += J / m
+  body.applyTorqueImpulse(bt(angular_impulse));  // w += I_world^-1 L
+}
+
+// Joint geometry in the world: anchor points on a and b, axis of a.
+namespace {
+struct JointPose {
+  Vec3 pa, pb, axis, va, vb;
+};
+}  // namespace
+
+static JointPose joint_pose(const RigidBodies& rb, const JointSpec& j, const Vec3& anchor_a,
+                            const Vec3& anchor_b, const Vec3& axis_a,
+                            const std::vector<Mat3>& principal0) {
+  JointPose p;
+  auto world = [&](int body, const Vec3& local, Vec3& v) -> Vec3 {
+    if (body < 0) {
+      v.setZero();
+      return local;
+    }
+    const Mat3 basis = rb.rotation(body) * principal0[body];
+    const Vec3 r = basis * local;
+    v = rb.velocity(body) + rb.spin(body).cross(r);
+    return rb.com(body) + r;
+  };
+  p.pa = world(j.body_a, anchor_a, p.va);
+  p.pb = world(j.body_b, anchor_b, p.vb);
+  p.axis = j.body_a < 0 ? axis_a : Vec3(rb.rotation(j.body_a) * principal0[j.body_a] * axis_a);
+  return p;
+}
+
+double RigidBodies::extension(std::size_t j) const {
+  const JointPose p = joint_pose(*this, joints_[j], impl_->anchor_a[j], impl_->anchor_b[j],
+                                 impl_->axis_a[j], impl_->principal0);
+  return p.axis.dot(p.pb - p.pa);
+}
+double RigidBodies::extension_rate(std::size_t j) const {
+  const JointPose p = joint_pose(*this, joints_[j], impl_->anchor_a[j], impl_->anchor_b[j],
+                                 impl_->axis_a[j], impl_->principal0);
+  return p.axis.dot(p.vb - p.va);
+}
+
+void RigidBodies::drift(double dt) {
+  Impl& m = *impl_;
+  m.world.stepSimulation(dt, 0);  // one step of exactly dt
+  // Hard stops of prismatic joints (thesis Sec. 3.3.1.1): the bodies are put back at the limit,
+  // moving their centre of mass not at all, and their velocities along the axis set to the
+  // common velocity of a perfectly inelastic collision, Eq. 3.9, by equal and opposite impulses
+  // through the centres of mass: linear momentum is conserved exactly.
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const JointSpec& js = joints_[j];
+    if (js.kind != JointKind::kPrismatic) continue;
+    const JointPose p =
+        joint_pose(*this, js, m.anchor_a[j], m.anchor_b[j], m.axis_a[j], m.principal0);
+    const double s = p.axis.dot(p.pb - p.pa);
+    if (s >= js.lower && s <= js.upper) continue;
+    const double limit = s < js.lower ? js.lower : js.upper;
+    btRigidBody* b = m.bodies[js.body_b].get();
+    btRigidBody* a = js.body_a >= 0 ? m.bodies[js.body_a].get() : nullptr;
+    const double inv_a = a ? a->getInvMass() : 0.0, inv_b = b->getInvMass();
+    const double share_b = inv_b / (inv_a + inv_b), share_a = inv_a / (inv_a + inv_b);
+    const Vec3 shift = (s - limit) * p.axis;  // b must move back by shift relative to a
+    {
+      btTransform t = b->getCenterOfMassTransform();
+      t.setOrigin(t.getOrigin() - bt(share_b * shift));
+      b->setCenterOfMassTransform(t);
+    }
+    if (a) {
+      btTransform t = a->getCenterOfMassTransform();
+      t.setOrigin(t.getOrigin() + bt(share_a * shift));
+      a->setCenterOfMassTransform(t);
+    }
+    const double u =
+        p.axis.dot(eig(b->getLinearVelocity()) - (a ? eig(a->getLinearVelocity()) : Vec3::Zero()));
+    if ((s > js.upper && u > 0) || (s < js.lower && u < 0)) {
+      const double impulse = u / (inv_a + inv_b);  // reduced mass times the closing speed
+      b->applyCentralImpulse(bt(-impulse * p.axis));
+      if (a) a->applyCentralImpulse(bt(impulse * p.axis));
+      ++hard_stops_;
+    }
+  }
+}
+
+void RigidBodies::add_joint_forces(std::vector<Vec3>& force) const {
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const JointSpec& js = joints_[j];
+    if (js.kind != JointKind::kPrismatic) continue;
+    const AxialForceLaw& law = js.law;
+    if (law.preload == 0 && law.stiffness == 0 && law.damping == 0) continue;
+    const JointPose p = joint_pose(*this, js, impl_->anchor_a[j], impl_->anchor_b[j],
+                                   impl_->axis_a[j], impl_->principal0);
+    const double s = p.axis.dot(p.pb - p.pa), rate = p.axis.dot(p.vb - p.va);
+    const double f = law.preload - law.stiffness * s - law.damping * rate;
+    force[js.body_b] += f * p.axis;
+    if (js.body_a >= 0) force[js.body_a] -= f * p.axis;
+  }
+}
+
+double RigidBodies::kinetic_energy() const {
+  double e = 0;
+  for (std::size_t b = 0; b < size(); ++b) {
+    const Vec3 w = spin(b);
+    e += 0.5 * specs_[b].mass * velocity(b).squaredNorm() + 0.5 * w.dot(inertia_world(b) * w);
+  }
+  return e;
+}
+
+Vec3 RigidBodies::momentum() const {
+  Vec3 p = Vec3::Zero();
+  for (std::size_t b = 0; b < size(); ++b) p += specs_[b].mass * velocity(b);
+  return p;
+}
+
+Vec3 RigidBodies::angular_momentum() const {
+  Vec3 l = Vec3::Zero();
+  for (std::size_t b = 0; b < size(); ++b)
+    l += com(b).cross(specs_[b].mass * velocity(b)) + inertia_world(b) * spin(b);
+  return l;
+}
+
+BodyState RigidBodies::state(std::size_t b) const {
+  const btRigidBody& body = *impl_->bodies[b];
+  return {eig(body.getCenterOfMassPosition()), eig(body.getCenterOfMassTransform().getBasis()),
+          eig(body.getLinearVelocity()), eig(body.getAngularVelocity())};
+}
+
+void RigidBodies::set_state(std::size_t b, const BodyState& s) {
+  btRigidBody& body = *impl_->bodies[b];
+  btTransform t;
+  t.setBasis(bt_matrix(s.basis));
+  t.setOrigin(bt(s.com));
+  body.setCenterOfMassTransform(t);
+  body.setLinearVelocity(bt(s.velocity));
+  body.setAngularVelocity(bt(s.spin));
+}
+
+}  // namespace regolith

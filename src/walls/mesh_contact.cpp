@@ -1,0 +1,250 @@
+#include "walls/mesh_contact.hpp"
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <utility>
+
+namespace regolith {
+
+struct MeshBvh {
+  fcl::BVHModel<fcl::OBBRSSd> model;
+};
+
+std::shared_ptr<const MeshGeometry> build_mesh_geometry(TriangleMesh mesh) {
+  auto g = std::make_shared<MeshGeometry>();
+  const std::size_t nt = mesh.triangles.size(), nv = mesh.vertices.size();
+  const auto& v = mesh.vertices;
+  g->normal.resize(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& tri = mesh.triangles[t];
+    g->normal[t] = (v[tri[1]] - v[tri[0]]).cross(v[tri[2]] - v[tri[0]]).normalized();
+  }
+  // Neighbours across each edge: load_mesh guarantees at most two triangles per edge, traversing
+  // it in opposite directions.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::pair<std::uint32_t, int>> directed;
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k)
+      directed[{mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3]}] = {std::uint32_t(t), k};
+  g->neighbour.assign(nt, {-1, -1, -1});
+  g->edge_class.assign(nt, {EdgeClass::kBoundary, EdgeClass::kBoundary, EdgeClass::kBoundary});
+  bool closed = nt > 0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& tri = mesh.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const auto it = directed.find({tri[(k + 1) % 3], tri[k]});
+      if (it == directed.end()) {
+        closed = false;
+        continue;
+      }
+      const std::uint32_t u = it->second.first;
+      g->neighbour[t][k] = std::int32_t(u);
+      const auto& other = mesh.triangles[u];
+      const std::uint32_t far = other[(it->second.second + 2) % 3];
+      const double side = g->normal[t].dot(v[far] - v[tri[k]]);
+      if (g->normal[t].cross(g->normal[u]).norm() < 1e-9 && g->normal[t].dot(g->normal[u]) > 0)
+        g->edge_class[t][k] = EdgeClass::kFlat;  // normals within 1e-9 rad
+      else
+        g->edge_class[t][k] = side < 0 ? EdgeClass::kConvex : EdgeClass::kConcave;
+    }
+  }
+  g->closed = closed;
+  g->vertex_start.assign(nv + 1, 0);
+  for (const auto& tri : mesh.triangles)
+    for (std::uint32_t i : tri) ++g->vertex_start[i + 1];
+  for (std::size_t i = 0; i < nv; ++i) g->vertex_start[i + 1] += g->vertex_start[i];
+  g->vertex_triangles.resize(g->vertex_start[nv]);
+  {
+    std::vector<std::uint32_t> fill(g->vertex_start.begin(), g->vertex_start.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t)
+      for (std::uint32_t i : mesh.triangles[t]) g->vertex_triangles[fill[i]++] = std::uint32_t(t);
+  }
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const Vec3& p : v) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  g->centre = 0.5 * (lo + hi);
+  for (const Vec3& p : v) g->radius = std::max(g->radius, (p - g->centre).norm());
+
+  auto bvh = std::make_shared<MeshBvh>();
+  std::vector<fcl::Vector3d> pts(v.begin(), v.end());
+  std::vector<fcl::Triangle> tris;
+  tris.reserve(nt);
+  for (const auto& tri : mesh.triangles) tris.emplace_back(tri[0], tri[1], tri[2]);
+  bvh->model.beginModel(int(nt), int(nv));
+  bvh->model.addSubModel(pts, tris);
+  bvh->model.endModel();
+  bvh->model.computeLocalAABB();
+  g->bvh = std::move(bvh);
+  g->mesh = std::move(mesh);
+  return g;
+}
+
+void mesh_candidates(const MeshGeometry& g, const Vec3& x, double reach,
+                     std::vector<std::uint32_t>& out) {
+  if ((x - g.centre).norm() > g.radius + reach) return;
+  const fcl::Sphered sphere(reach);
+  fcl::Transform3d at = fcl::Transform3d::Identity();
+  at.translation() = x;
+  fcl::CollisionRequestd request(std::numeric_limits<std::size_t>::max(), false);
+  fcl::CollisionResultd result;
+  fcl::collide(&g.bvh->model, fcl::Transform3d::Identity(), &sphere, at, request, result);
+  const std::size_t first = out.size();
+  for (std::size_t c = 0; c < result.numContacts(); ++c)
+    out.push_back(std::uint32_t(result.getContact(c).b1));
+  std::sort(out.begin() + first, out.end());
+  out.erase(std::unique(out.begin() + first, out.end()), out.end());
+}
+
+namespace {
+
+enum class Feature : std::uint8_t { kFace, kEdge, kVertex };
+
+struct Closest {
+  Vec3 point;
+  double distance;
+  Feature feature;
+  int index;  // edge k = (v_k, v_k+1) or vertex k of the triangle
+};
+
+// Closest point of triangle (a, b, c) to p, with the Voronoi region it lies in: the algorithm of
+// Ericson, "Real-Time Collision Detection" (2005), Sec. 5.1.5, by barycentric region tests.
+Closest closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return {a, 0, Feature::kVertex, 0};
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return {b, 0, Feature::kVertex, 1};
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return {a + (d1 / (d1 - d3)) * ab, 0, Feature::kEdge, 0};
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return {c, 0, Feature::kVertex, 2};
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return {a + (d2 / (d2 - d6)) * ac, 0, Feature::kEdge, 2};
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return {b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b), 0, Feature::kEdge, 1};
+  return {Vec3::Zero(), 0, Feature::kFace, 0};  // interior: the caller projects on the plane
+}
+
+}  // namespace
+
+MeshContactPoint mesh_closest_point(const MeshGeometry& g, const Vec3& x) {
+  MeshContactPoint best{x, Vec3::UnitZ(), std::numeric_limits<double>::infinity()};
+  const auto& v = g.mesh.vertices;
+  for (std::size_t t = 0; t < g.mesh.triangles.size(); ++t) {
+    const auto& tri = g.mesh.triangles[t];
+    Closest q = closest_on_triangle(x, v[tri[0]], v[tri[1]], v[tri[2]]);
+    if (q.feature == Feature::kFace) q.point = x - (x - v[tri[0]]).dot(g.normal[t]) * g.normal[t];
+    const double d = (q.point - x).norm();
+    if (d < best.distance) {
+      best.point = q.point;
+      best.distance = d;
+      best.normal = d > 0 ? Vec3((q.point - x) / d) : Vec3(-g.normal[t]);
+    }
+  }
+  return best;
+}
+
+int mesh_contacts(const MeshGeometry& g, const Vec3& x, double r, const std::uint32_t* cand,
+                  std::size_t n, MeshContactPoint* out) {
+  constexpr std::size_t kStack = 64;
+  Closest stack[kStack];
+  std::vector<Closest> heap;
+  Closest* res = stack;
+  if (n > kStack) {
+    heap.resize(n);
+    res = heap.data();
+  }
+  const auto& v = g.mesh.vertices;
+  for (std::size_t c = 0; c < n; ++c) {
+    const auto& tri = g.mesh.triangles[cand[c]];
+    Closest q = closest_on_triangle(x, v[tri[0]], v[tri[1]], v[tri[2]]);
+    if (q.feature == Feature::kFace) {
+      // signed distance to the plane, as for an analytic plane
+      const Vec3& nf = g.normal[cand[c]];
+      const double s = (x - v[tri[0]]).dot(nf);
+      q.point = x - s * nf;
+      q.distance = (g.closed && s < 0) ? std::numeric_limits<double>::infinity() : std::abs(s);
+    } else {
+      q.distance = (q.point - x).norm();
+    }
+    res[c] = q;
+  }
+  // Result of the candidate triangle t, or null when t is not a candidate (it was beyond the
+  // list's reach at the last rebuild, so it holds no point near the grain now).
+  auto result_of = [&](std::uint32_t t) -> const Closest* {
+    const std::uint32_t* it = std::lower_bound(cand, cand + n, t);
+    return (it != cand + n && *it == t) ? &res[it - cand] : nullptr;
+  };
+  const double tol = 1e-9 * r;  // m: points closer than this are one point
+  auto same_point = [&](const Closest* q, const Vec3& p) {
+    return !q || (q->point - p).squaredNorm() <= tol * tol;
+  };
+  int count = 0;
+  Feature kept_feature[kMaxMeshContacts];
+  for (std::size_t c = 0; c < n; ++c) {
+    const Closest& q = res[c];
+    if (!(q.distance < r)) continue;
+    const std::uint32_t t = cand[c];
+    // A point on an edge or vertex is a contact only if every other triangle containing it has
+    // it as its own closest point. The closest point of a triangle is unique (the squared
+    // distance is strictly convex), so otherwise that triangle comes strictly closer and the
+    // point is no local minimum of the distance to the surface: behind a convex edge the
+    // neighbour's face takes the contact; at a concave edge both faces do (two contacts).
+    if (q.feature == Feature::kEdge) {
+      if (g.edge_class[t][q.index] == EdgeClass::kConcave) continue;
+      const std::int32_t u = g.neighbour[t][q.index];
+      if (u >= 0 && !same_point(result_of(std::uint32_t(u)), q.point)) continue;
+    } else if (q.feature == Feature::kVertex) {
+      const std::uint32_t vi = g.mesh.triangles[t][q.index];
+      bool minimum = true;
+      for (std::uint32_t k = g.vertex_start[vi]; minimum && k < g.vertex_start[vi + 1]; ++k)
+        minimum = same_point(result_of(g.vertex_triangles[k]), q.point);
+      if (!minimum) continue;
+    }
+    // Triangles meeting at an edge or vertex report the same point: keep it once, as the face
+    // contact if one triangle saw it as a face (its normal is the exact plane normal).
+    int same = -1;
+    for (int k = 0; k < count; ++k)
+      if ((out[k].point - q.point).squaredNorm() <= tol * tol) same = k;
+    MeshContactPoint m{q.point, Vec3::Zero(), q.distance};
+    if (q.feature == Feature::kFace) {
+      const Vec3& nf = g.normal[t];
+      m.normal = (x - q.point).dot(nf) >= 0 ? Vec3(-nf) : nf;
+    } else {
+      m.normal = (q.point - x) / q.distance;
+    }
+    if (same >= 0) {
+      if (q.feature < kept_feature[same]) {
+        out[same] = m;
+        kept_feature[same] = q.feature;
+      }
+      continue;
+    }
+    if (count < kMaxMeshContacts) {
+      out[count] = m;
+      kept_feature[count++] = q.feature;
+    } else {  // more distinct contacts than slots (a grain in a cusp): keep the deepest
+      int worst = 0;
+      for (int k = 1; k < count; ++k)
+        if (out[k].distance > out[worst].distance) worst = k;
+      if (m.distance < out[worst].distance) {
+        out[worst] = m;
+        kept_feature[worst] = q.feature;
+      }
+    }
+  }
+  return count;
+}
+
+}  // namespace regolith
