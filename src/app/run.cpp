@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "app/commands.hpp"
@@ -12,32 +13,74 @@
 #include "io/run_output.hpp"
 #include "io/scenario.hpp"
 #include "sim/setup.hpp"
+#include "walls/mesh_contact.hpp"
 
 namespace regolith {
 
 namespace {
 
-// Penetration of a named grain (an impactor) below the undisturbed bed surface.
+// Penetration of a named grain (an impactor) or body below the undisturbed bed surface.
 struct PenetrationProbe {
   std::string name;
-  std::size_t slot;
-  double surface_z;  // m, mean top of the 10 highest bed grains in the column under the grain
+  std::size_t slot = 0;  // grain slot, or
+  int body = -1;         // dynamic body
+  double surface_z = 0;  // m, mean top of the 10 highest bed grains in the column under it
 };
 
+// Lowest point (m) of a body's walls: spheres and meshes exactly, other shapes bounded.
+double lowest_point(const Simulation& sim, int body) {
+  double z = std::numeric_limits<double>::infinity();
+  for (const Wall& w : sim.walls) {
+    if (w.body != body) continue;
+    if (w.shape == WallShape::kMesh) {
+      for (const Vec3& v : w.mesh->mesh.vertices) z = std::min(z, (w.origin + w.frame * v).z());
+    } else if (w.shape == WallShape::kSphereShell) {
+      z = std::min(z, w.origin.z() - w.shell_radius);
+    } else {
+      z = std::min(z, w.origin.z() - w.extent());
+    }
+  }
+  return z;
+}
+
+double penetration(const Simulation& sim, const PenetrationProbe& p) {
+  const Particles& g = sim.grains;
+  const double low =
+      p.body >= 0 ? lowest_point(sim, p.body) : g.position[p.slot].z() - g.radius[p.slot];
+  return p.surface_z - low;
+}
+
 PenetrationProbe make_probe(const ProbeSpec& spec, const Scenario& s, const Setup& setup) {
-  std::size_t k = 0;
-  while (s.grains[k].name != spec.grain) ++k;
-  const Particles& p = setup.sim->grains;
-  PenetrationProbe probe{spec.grain, setup.named_grain[k], 0};
-  const Vec3 x = p.position[probe.slot];
-  const double column = spec.column_radius > 0 ? spec.column_radius : p.radius[probe.slot];
+  const Simulation& sim = *setup.sim;
+  const Particles& p = sim.grains;
+  PenetrationProbe probe;
+  Vec3 x;
+  double column;
+  if (!spec.body.empty()) {
+    probe.name = spec.body;
+    for (std::size_t b = 0; b < s.bodies.size(); ++b)
+      if (s.bodies[b].name == spec.body) probe.body = int(b);
+    x = sim.bodies()->com(probe.body);
+    column = 0;
+    for (const Wall& w : sim.walls)
+      if (w.body == probe.body) column = std::max(column, w.extent());
+  } else {
+    std::size_t k = 0;
+    while (s.grains[k].name != spec.grain) ++k;
+    probe.name = spec.grain;
+    probe.slot = setup.named_grain[k];
+    x = p.position[probe.slot];
+    column = p.radius[probe.slot];
+  }
+  if (spec.column_radius > 0) column = spec.column_radius;
   std::vector<double> tops;
   for (std::size_t i = 0; i < setup.bed_grains; ++i)
     if (std::hypot(p.position[i].x() - x.x(), p.position[i].y() - x.y()) < column)
       tops.push_back(p.position[i].z() + p.radius[i]);
   if (tops.empty())
-    throw InputError(s.path.string(), "probes", spec.grain,
-                     "no bed grain lies under the probe's grain: cannot find the bed surface");
+    throw InputError(s.path.string(), "probes", probe.name,
+                     "no bed grain lies under the probe's grain or body: cannot find the bed "
+                     "surface");
   std::sort(tops.begin(), tops.end(), std::greater<double>());
   const std::size_t n = std::min<std::size_t>(10, tops.size());
   for (std::size_t i = 0; i < n; ++i) probe.surface_z += tops[i] / n;
@@ -56,9 +99,32 @@ std::vector<TimeSeriesColumn> columns_for(const Simulation& sim,
     c.push_back({"wall_force/" + w.name, "N", 3, "force of the grains on the wall"});
     c.push_back({"wall_torque/" + w.name, "N m", 3, "torque of the grains about the wall origin"});
   }
+  if (const RigidBodies* rb = sim.bodies()) {
+    for (std::size_t b = 0; b < rb->size(); ++b) {
+      const std::string& n = rb->spec(b).name;
+      c.push_back({"body_position/" + n, "m", 3, "centre of mass of the body"});
+      c.push_back({"body_orientation/" + n, "1", 4,
+                   "rotation of the body since t = 0, unit quaternion (w, x, y, z)"});
+      c.push_back({"body_velocity/" + n, "m/s", 3, "velocity of the centre of mass"});
+      c.push_back({"body_spin/" + n, "rad/s", 3, "angular velocity of the body"});
+      c.push_back({"body_contact_force/" + n, "N", 3, "force of the grains on the body"});
+      c.push_back({"body_contact_torque/" + n, "N m", 3,
+                   "torque of the grains on the body about its centre of mass"});
+      c.push_back({"body_contact_acceleration/" + n, "m/s^2", 3,
+                   "contact force / mass: the acceleration the grains give the body, without "
+                   "gravity (what an accelerometer at the centre of mass measures, less joints)"});
+      if (!rb->joints().empty())
+        c.push_back({"body_joint_force/" + n, "N", 3, "force of the joints' force laws"});
+    }
+    for (std::size_t j = 0; j < rb->joints().size(); ++j)
+      if (rb->joints()[j].kind == JointKind::kPrismatic)
+        c.push_back({"joint_extension/" + rb->joints()[j].name, "m", 1,
+                     "extension of the prismatic joint from its initial configuration"});
+  }
   for (const auto& p : probes) {
     c.push_back({"penetration_depth/" + p.name, "m", 1,
-                 "depth of the grain's lowest point below the undisturbed bed surface"});
+                 "depth of the lowest point below the undisturbed bed surface"});
+    if (p.body >= 0) continue;  // a body's motion is in the body_ columns
     c.push_back({"probe_position/" + p.name, "m", 3, "centre of the grain"});
     c.push_back({"probe_velocity/" + p.name, "m/s", 3, "velocity of the grain"});
     c.push_back(
@@ -76,14 +142,52 @@ std::vector<double> row_for(const Simulation& sim, const std::vector<Penetration
     push3(d.wall_force[w]);
     push3(d.wall_torque[w]);
   }
+  if (const RigidBodies* rb = sim.bodies()) {
+    for (std::size_t b = 0; b < rb->size(); ++b) {
+      const BodySpec& spec = rb->spec(b);
+      push3(rb->com(b));
+      const Eigen::Quaterniond q(rb->rotation(b));
+      r.insert(r.end(), {q.w(), q.x(), q.y(), q.z()});
+      push3(rb->velocity(b));
+      push3(rb->spin(b));
+      push3(d.body_force[b]);
+      push3(d.body_torque[b]);
+      push3(d.body_force[b] / spec.mass);
+      if (!rb->joints().empty())
+        push3(sim.body_force()[b] - d.body_force[b] -
+              (spec.gravity ? Vec3(spec.mass * sim.settings().gravity) : Vec3::Zero()));
+    }
+    for (std::size_t j = 0; j < rb->joints().size(); ++j)
+      if (rb->joints()[j].kind == JointKind::kPrismatic) r.push_back(rb->extension(j));
+  }
   const Particles& p = sim.grains;
   for (const auto& pr : probes) {
-    r.push_back(pr.surface_z - (p.position[pr.slot].z() - p.radius[pr.slot]));
+    r.push_back(penetration(sim, pr));
+    if (pr.body >= 0) continue;
     push3(p.position[pr.slot]);
     push3(p.velocity[pr.slot]);
     push3(p.force[pr.slot] - p.mass[pr.slot] * sim.settings().gravity);
   }
   return r;
+}
+
+std::vector<OutputMesh> meshes_for(const Simulation& sim) {
+  std::vector<OutputMesh> m;
+  for (const Wall& w : sim.walls)
+    if (w.shape == WallShape::kMesh)
+      m.push_back({w.name, w.mesh->mesh.triangles, w.mesh->mesh.vertices.size()});
+  return m;
+}
+
+std::vector<std::vector<Vec3>> mesh_vertices(const Simulation& sim) {
+  std::vector<std::vector<Vec3>> out;
+  for (const Wall& w : sim.walls) {
+    if (w.shape != WallShape::kMesh) continue;
+    std::vector<Vec3>& v = out.emplace_back();
+    v.reserve(w.mesh->mesh.vertices.size());
+    for (const Vec3& x : w.mesh->mesh.vertices) v.push_back(w.origin + w.frame * x);
+  }
+  return out;
 }
 
 std::int64_t every(double interval, double fallback, double dt) {
@@ -98,8 +202,9 @@ int command_validate(const std::string& file, const std::vector<std::string>& ov
   const Particles masses = grain_masses(s);
   const DerivedTimestep d = derive_timestep(s, masses);
   std::cout << "scenario " << s.path.string() << " is valid: '" << s.name << "', " << masses.size()
-            << " grains, " << s.walls.size() << " walls, " << s.materials.size()
-            << " materials, duration " << s.duration << " s\n"
+            << " grains, " << s.walls.size() << " walls, " << s.bodies.size() << " dynamic bodies, "
+            << s.joints.size() << " joints, " << s.materials.size() << " materials, duration "
+            << s.duration << " s\n"
             << describe(d, s);
   return 0;
 }
@@ -145,8 +250,8 @@ int command_run(const RunOptions& o) {
          << s.resolved_toml << "\n";
   std::vector<std::string> material_names;
   for (const Material& m : s.materials) material_names.push_back(m.name);
-  RunOutput out(o.out_dir, stem, header.str(), material_names, sim.grains,
-                columns_for(sim, probes));
+  RunOutput out(o.out_dir, stem, header.str(), material_names, sim.grains, columns_for(sim, probes),
+                meshes_for(sim));
 
   const double dt = sim.settings().dt;
   const std::int64_t total_steps = std::llround(s.duration / dt);
@@ -158,7 +263,7 @@ int command_run(const RunOptions& o) {
   auto emit = [&](std::int64_t k) {
     ScopedStage st(sim.profile(), Stage::kOutput);
     if (k % row_every == 0) out.append_row(sim.time(), k, row_for(sim, probes));
-    if (k % snap_every == 0) out.write_snapshot(sim.time(), k, sim.grains);
+    if (k % snap_every == 0) out.write_snapshot(sim.time(), k, sim.grains, mesh_vertices(sim));
     if (k % ckpt_every == 0 && k > 0) write_checkpoint(ckpt_path, sim.checkpoint(s.resolved_toml));
   };
   if (o.restart.empty()) emit(sim.step_index());  // a restart's first state is already on file
@@ -181,7 +286,7 @@ int command_run(const RunOptions& o) {
   }
   line.finish();
   if (sim.step_index() % snap_every != 0)
-    out.write_snapshot(sim.time(), sim.step_index(), sim.grains);
+    out.write_snapshot(sim.time(), sim.step_index(), sim.grains, mesh_vertices(sim));
   if (sim.step_index() % row_every != 0)
     out.append_row(sim.time(), sim.step_index(), row_for(sim, probes));
   write_checkpoint(ckpt_path, sim.checkpoint(s.resolved_toml));
@@ -190,9 +295,15 @@ int command_run(const RunOptions& o) {
   const double steps = double(sim.step_index() - first);
   std::cerr << "regolith: " << steps << " steps of " << sim.grains.size() << " grains in " << wall
             << " s: " << steps * sim.grains.size() / std::max(wall, 1e-9) << " particle-steps/s\n";
+  if (const RigidBodies* rb = sim.bodies())
+    for (std::size_t b = 0; b < rb->size(); ++b) {
+      const Vec3 x = rb->com(b), v = rb->velocity(b);
+      std::cerr << "regolith: body '" << rb->spec(b).name << "' ends at (" << x.x() << ", " << x.y()
+                << ", " << x.z() << ") m moving at |v| = " << v.norm() << " m/s, spinning at "
+                << rb->spin(b).norm() << " rad/s\n";
+    }
   for (const auto& p : probes) {
-    std::cerr << "regolith: final penetration depth of '" << p.name << "' = "
-              << p.surface_z - (sim.grains.position[p.slot].z() - sim.grains.radius[p.slot])
+    std::cerr << "regolith: final penetration depth of '" << p.name << "' = " << penetration(sim, p)
               << " m\n";
   }
   if (o.profile) {

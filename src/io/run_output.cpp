@@ -109,7 +109,8 @@ void validate_columns(const std::vector<TimeSeriesColumn>& columns) {
     auto bad = [&](const std::string& why) {
       throw std::invalid_argument("RunOutput: time-series column '" + n + "': " + why);
     };
-    if (c.width != 1 && c.width != 3) bad("width must be 1 or 3, got " + std::to_string(c.width));
+    if (c.width != 1 && c.width != 3 && c.width != 4)
+      bad("width must be 1, 3 or 4, got " + std::to_string(c.width));
     if (n.empty()) bad("empty name");
     if (n.front() == '/' || n.back() == '/' || n.find("//") != std::string::npos)
       bad("empty path component");
@@ -144,6 +145,8 @@ struct RunOutput::Impl : hdf5::CheckedWriter {
 
   Hid file;
   Hid snap_time, snap_step, snap_position, snap_velocity, snap_spin;
+  std::vector<OutputMesh> meshes;
+  std::vector<Hid> snap_mesh_vertices;  // (snapshot, vertex, xyz) per mesh
   Hid ts_time, ts_step;
   std::vector<Hid> ts_columns;  // same order as `columns`
 
@@ -320,6 +323,34 @@ struct RunOutput::Impl : hdf5::CheckedWriter {
       x += "      </Grid>\n";
     }
     x += "    </Grid>\n";
+    for (std::size_t m = 0; m < meshes.size(); ++m) {
+      const std::string name = xml_escape(meshes[m].name);
+      const std::string nv = std::to_string(meshes[m].vertex_count);
+      const std::string nt = std::to_string(meshes[m].triangles.size());
+      x += "    <Grid Name=\"mesh " + name +
+           "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+      for (std::size_t i = 0; i < snapshot_times.size(); ++i) {
+        x += "      <Grid Name=\"" + name + "_" + std::to_string(i) + "\" GridType=\"Uniform\">\n";
+        x += "        <Time Value=\"" + format_double(snapshot_times[i]) + "\"/>\n";
+        x += "        <Topology TopologyType=\"Triangle\" NumberOfElements=\"" + nt + "\">\n";
+        x += "          <DataItem Dimensions=\"" + nt +
+             " 3\" NumberType=\"UInt\" Precision=\"4\" Format=\"HDF\">" + h5 + ":/meshes/" + name +
+             "</DataItem>\n";
+        x += "        </Topology>\n";
+        x += "        <Geometry GeometryType=\"XYZ\">\n";
+        x += "          <DataItem ItemType=\"HyperSlab\" Dimensions=\"1 " + nv +
+             " 3\" Type=\"HyperSlab\">\n";
+        x += "            <DataItem Dimensions=\"3 3\" Format=\"XML\" NumberType=\"UInt\">" +
+             std::to_string(i) + " 0 0 1 1 1 1 " + nv + " 3</DataItem>\n";
+        x += "            <DataItem Dimensions=\"" + s + " " + nv +
+             " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + h5 +
+             ":/snapshots/mesh_vertices/" + name + "</DataItem>\n";
+        x += "          </DataItem>\n";
+        x += "        </Geometry>\n";
+        x += "      </Grid>\n";
+      }
+      x += "    </Grid>\n";
+    }
     x += "  </Domain>\n";
     x += "</Xdmf>\n";
     return x;
@@ -346,7 +377,7 @@ struct RunOutput::Impl : hdf5::CheckedWriter {
 RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
                      const std::string& resolved_scenario_toml,
                      const std::vector<std::string>& material_names, const Particles& grains,
-                     std::vector<TimeSeriesColumn> columns)
+                     std::vector<TimeSeriesColumn> columns, std::vector<OutputMesh> meshes)
     : impl_(std::make_unique<Impl>()) {
   // ':' separates file and dataset in the XDMF file's HDF references.
   if (stem.empty() || stem.find_first_of("/:") != std::string::npos)
@@ -438,6 +469,26 @@ RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
                             "rad/s", "grain angular velocity, (snapshot, slot, xyz)");
   }
 
+  o.meshes = std::move(meshes);
+  if (!o.meshes.empty()) {  // mesh walls: triangles once, vertices with every snapshot
+    Hid g = o.checked(H5Gcreate2(o.file, "meshes", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                      "create group /meshes");
+    Hid gv = o.checked(
+        H5Gcreate2(o.file, "snapshots/mesh_vertices", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+        H5Gclose, "create group /snapshots/mesh_vertices");
+    for (const OutputMesh& m : o.meshes) {
+      const hsize_t dims[2] = {m.triangles.size(), 3};
+      o.write_fixed(
+          g, m.name.c_str(), H5T_STD_U32LE, H5T_NATIVE_UINT32, 2, dims, m.triangles.data(), "1",
+          "triangles of mesh wall '" + m.name + "': indices into /snapshots/mesh_vertices/" +
+              m.name + ", counter-clockwise seen from outside");
+      const hsize_t tail[2] = {m.vertex_count, 3};
+      o.snap_mesh_vertices.push_back(o.create_extensible(
+          gv, m.name, H5T_IEEE_F64LE, 3, tail, 1, kSnapshotGzipLevel, H5P_DEFAULT, "m",
+          "vertices of mesh wall '" + m.name + "' in world coordinates, (snapshot, vertex, xyz)"));
+    }
+  }
+
   {  // time series: "a/b" column names become group a, dataset b
     Hid g = o.checked(H5Gcreate2(o.file, "timeseries", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                       H5Gclose, "create group /timeseries");
@@ -447,11 +498,12 @@ RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
                                     H5P_DEFAULT, "s", "simulated time of each row");
     o.ts_step = o.create_extensible(g, "step", H5T_STD_I64LE, 1, nullptr, kRowsPerChunk, 0,
                                     H5P_DEFAULT, "1", "step number of each row");
-    const hsize_t tail[1] = {3};
-    for (const auto& c : o.columns)
+    for (const auto& c : o.columns) {
+      const hsize_t tail[1] = {hsize_t(c.width)};
       o.ts_columns.push_back(o.create_extensible(g, c.name, H5T_IEEE_F64LE, c.width == 1 ? 1 : 2,
                                                  tail, kRowsPerChunk, 0, lcpl, c.unit,
                                                  c.description));
+    }
   }
 
   // Every object exists now; from here on the file only grows, and readers may open it.
@@ -463,9 +515,12 @@ RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
   for (const auto& c : o.columns) {
     if (c.width == 1) {
       header += "," + csv_field(c.name + " [" + c.unit + "]");
-    } else {
+    } else if (c.width == 3) {
       for (const char* axis : {"_x", "_y", "_z"})
         header += "," + csv_field(c.name + axis + " [" + c.unit + "]");
+    } else {
+      for (const char* part : {"_w", "_x", "_y", "_z"})
+        header += "," + csv_field(c.name + part + " [" + c.unit + "]");
     }
   }
   o.csv_pending = header + "\n";
@@ -489,6 +544,7 @@ RunOutput::~RunOutput() {
   o.snap_position.reset();
   o.snap_velocity.reset();
   o.snap_spin.reset();
+  o.snap_mesh_vertices.clear();
   o.ts_time.reset();
   o.ts_step.reset();
   o.ts_columns.clear();
@@ -498,8 +554,18 @@ RunOutput::~RunOutput() {
     std::cerr << "regolith: closing " << o.h5_path.string() << ": " << hdf5_error_text() << "\n";
 }
 
-void RunOutput::write_snapshot(double time_s, std::int64_t step, const Particles& grains) {
+void RunOutput::write_snapshot(double time_s, std::int64_t step, const Particles& grains,
+                               const std::vector<std::vector<Vec3>>& mesh_vertices) {
   Impl& o = *impl_;
+  if (mesh_vertices.size() != o.meshes.size())
+    throw std::invalid_argument("RunOutput::write_snapshot: vertices of " +
+                                std::to_string(mesh_vertices.size()) + " meshes, the file has " +
+                                std::to_string(o.meshes.size()));
+  for (std::size_t m = 0; m < o.meshes.size(); ++m)
+    if (mesh_vertices[m].size() != o.meshes[m].vertex_count)
+      throw std::invalid_argument("RunOutput::write_snapshot: mesh '" + o.meshes[m].name +
+                                  "' has " + std::to_string(o.meshes[m].vertex_count) +
+                                  " vertices, given " + std::to_string(mesh_vertices[m].size()));
   if (grains.position.size() != o.n_grains || grains.velocity.size() != o.n_grains ||
       grains.spin.size() != o.n_grains)
     throw std::invalid_argument("RunOutput::write_snapshot: " + std::to_string(grains.size()) +
@@ -511,6 +577,9 @@ void RunOutput::write_snapshot(double time_s, std::int64_t step, const Particles
   o.append(o.snap_velocity, 3, s, 1, H5T_NATIVE_DOUBLE, grains.velocity.data(),
            "/snapshots/velocity");
   o.append(o.snap_spin, 3, s, 1, H5T_NATIVE_DOUBLE, grains.spin.data(), "/snapshots/spin");
+  for (std::size_t m = 0; m < o.meshes.size(); ++m)
+    o.append(o.snap_mesh_vertices[m], 3, s, 1, H5T_NATIVE_DOUBLE, mesh_vertices[m].data(),
+             o.meshes[m].name.c_str());
   o.append(o.snap_step, 1, s, 1, H5T_NATIVE_INT64, &step, "/snapshots/step");
   // time last: a SWMR reader sizing the snapshots by /snapshots/time finds the arrays complete
   o.append(o.snap_time, 1, s, 1, H5T_NATIVE_DOUBLE, &time_s, "/snapshots/time");

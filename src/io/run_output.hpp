@@ -5,6 +5,7 @@
 // the last flush, and Python can read it while the run goes on.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -15,12 +16,21 @@
 
 namespace regolith {
 
-// One column of the time series: a scalar (width 1) or a vector (width 3).
+// One column of the time series: a scalar (width 1), a vector (width 3) or a quaternion
+// (width 4: w, x, y, z).
 struct TimeSeriesColumn {
   std::string name;         // e.g. "kinetic_energy", "wall_force/floor"
   std::string unit;         // e.g. "J", "N"
-  int width = 1;            // 1 or 3
+  int width = 1;            // 1, 3 or 4
   std::string description;  // one line, stored as an attribute
+};
+
+// A triangle mesh shown beside the grains (a mesh wall): its triangles are written once, its
+// vertices with every snapshot, so ParaView shows it moving with its body.
+struct OutputMesh {
+  std::string name;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::size_t vertex_count = 0;
 };
 
 class RunOutput {
@@ -31,14 +41,17 @@ class RunOutput {
   RunOutput(const std::filesystem::path& dir, const std::string& stem,
             const std::string& resolved_scenario_toml,
             const std::vector<std::string>& material_names, const Particles& grains,
-            std::vector<TimeSeriesColumn> columns);
+            std::vector<TimeSeriesColumn> columns, std::vector<OutputMesh> meshes = {});
   ~RunOutput();
   RunOutput(const RunOutput&) = delete;
   RunOutput& operator=(const RunOutput&) = delete;
 
-  // Appends a snapshot (position, velocity, spin of every grain) and flushes the file.
-  void write_snapshot(double time_s, std::int64_t step, const Particles& grains);
-  // Appends one row: `values` holds the columns in order, vectors as 3 consecutive numbers.
+  // Appends a snapshot (position, velocity, spin of every grain; the vertices of every mesh, in
+  // the order given to the constructor, in world coordinates) and flushes the file.
+  void write_snapshot(double time_s, std::int64_t step, const Particles& grains,
+                      const std::vector<std::vector<Vec3>>& mesh_vertices = {});
+  // Appends one row: `values` holds the columns in order, vectors as 3 consecutive numbers,
+  // quaternions as 4.
   void append_row(double time_s, std::int64_t step, const std::vector<double>& values);
   // Flushes HDF5 and CSV (rows are also flushed on every snapshot and on close).
   void flush();

@@ -1,11 +1,14 @@
 #include "io/scenario.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "core/error.hpp"
 #include "io/toml_reader.hpp"
+#include "walls/mesh_contact.hpp"
 
 namespace regolith {
 
@@ -144,7 +147,25 @@ WallMotion read_motion(TableReader t) {
   return m;
 }
 
-Wall read_wall(TableReader t, const Scenario& s, std::size_t index) {
+// A file named in a scenario: as given if absolute, else beside the scenario, one folder up
+// (scenarios/ next to geometry/), or in the source tree.
+std::filesystem::path find_file(const std::string& name, const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  const fs::path p(name);
+  if (p.is_absolute()) return p;
+  for (const fs::path& c : {dir / p, dir / ".." / p, fs::path(REGOLITH_SOURCE_DIR) / p})
+    if (fs::exists(c)) return c;
+  return {};
+}
+
+Mat3 read_rotation(TableReader& t) {
+  const Vec3 axis = unit(t, "rotation_axis", Vec3::UnitZ());
+  const double angle = t.number("rotation_angle", 0.0);
+  return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+}
+
+Wall read_wall(TableReader t, const Scenario& s, std::size_t index,
+               const std::filesystem::path& dir) {
   Wall w;
   w.name = t.string("name", "wall" + std::to_string(index));
   const std::string type = t.string("type");
@@ -188,10 +209,38 @@ Wall read_wall(TableReader t, const Scenario& s, std::size_t index) {
     w.origin0 = t.vec3("center");
     w.shell_radius = positive("radius");
     w.side = read_side(t);
+  } else if (type == "mesh") {
+    w.shape = WallShape::kMesh;
+    const std::string name = t.string("file");
+    const std::filesystem::path path = find_file(name, dir);
+    if (path.empty())
+      throw InputError(t.file(), t.full("file"), "\"" + name + "\"",
+                       "no such mesh file (looked beside the scenario, one folder up, and in the "
+                       "source tree)");
+    const double scale = t.number("scale", 1.0);
+    t.require(scale > 0, "scale", "must be > 0 (metres per file unit)");
+    try {
+      w.mesh = build_mesh_geometry(load_mesh(path, scale));
+    } catch (const InputError& e) {
+      throw InputError(t.file(), t.full("file"), "\"" + name + "\"", e.what());
+    }
+    // the file's coordinates are in the wall frame: rotated, then moved to `position`
+    w.origin0 = t.vec3("position", Vec3::Zero());
+    w.frame0 = read_rotation(t);
   } else {
-    t.require(
-        false, "type",
-        "must be one of \"plane\", \"rectangle\", \"disk\", \"cylinder\", \"cone\", \"shell\"");
+    t.require(false, "type",
+              "must be one of \"plane\", \"rectangle\", \"disk\", \"cylinder\", \"cone\", "
+              "\"shell\", \"mesh\"");
+  }
+  if (t.has("body")) {
+    const std::string b = t.string("body");
+    int found = -1;
+    for (std::size_t k = 0; k < s.body_names.size(); ++k)
+      if (s.body_names[k] == b) found = int(k);
+    t.require(found >= 0, "body", "no [[bodies]] entry has this name");
+    t.require(!t.has_table("motion"), "motion",
+              "a wall of a body moves with the body; give the motion to the body");
+    w.body = found;
   }
   if (t.has_table("motion")) w.motion = read_motion(t.table("motion"));
   if (w.shape == WallShape::kPlane && w.motion.kind == MotionKind::kRotation)
@@ -286,8 +335,25 @@ Scenario load_scenario(const std::filesystem::path& path,
   }
   {
     toml::table inputs;
-    for (const char* k : {"materials", "contact", "timestep", "walls"})
+    for (const char* k : {"materials", "contact", "timestep"})
       if (const toml::node* n = root.get(k)) inputs.insert(k, *n);
+    // walls, less those of dynamic bodies (they arrive after settling)
+    std::set<std::string> dynamic;
+    if (const toml::array* bodies = root["bodies"].as_array())
+      for (const toml::node& b : *bodies)
+        if (const toml::table* t = b.as_table())
+          if ((*t)["kind"].value_or(std::string("dynamic")) == "dynamic")
+            dynamic.insert((*t)["name"].value_or(std::string()));
+    if (const toml::array* walls = root["walls"].as_array()) {
+      toml::array kept;
+      for (const toml::node& w : *walls) {
+        const toml::table* t = w.as_table();
+        if (t && t->contains("body") && dynamic.count((*t)["body"].value_or(std::string())))
+          continue;
+        kept.push_back(w);
+      }
+      inputs.insert("walls", kept);
+    }
     if (const toml::node* n = root.at_path("grains.bed").node()) inputs.insert("bed", *n);
     if (const toml::node* n = root.at_path("simulation.gravity").node())
       inputs.insert("gravity", *n);
@@ -385,16 +451,189 @@ Scenario load_scenario(const std::filesystem::path& path,
     t.finish();
   }
 
+  // [[bodies]] before [[walls]] (walls name their body), mass properties after (from meshes).
+  struct PendingBody {
+    bool kinematic = false;
+    WallMotion motion;
+    BodySpec spec;
+    double density = 0;  // kg/m^3: mass properties from the body's closed meshes
+    std::string prefix;
+  };
+  std::vector<PendingBody> pending;
+  {
+    std::size_t i = 0;
+    for (TableReader b : top.tables("bodies")) {
+      PendingBody pb;
+      pb.prefix = "bodies." + std::to_string(i++);
+      pb.spec.name = b.string("name");
+      for (const auto& other : s.body_names)
+        b.require(other != pb.spec.name, "name", "another body has this name");
+      s.body_names.push_back(pb.spec.name);
+      const std::string kind = b.string("kind", "dynamic");
+      b.require(kind == "dynamic" || kind == "kinematic", "kind",
+                "must be \"dynamic\" or \"kinematic\"");
+      if (kind == "kinematic") {
+        pb.kinematic = true;
+        b.require(b.has_table("motion"), "motion", "a kinematic body needs [bodies.motion]");
+        pb.motion = read_motion(b.table("motion"));
+        b.finish();
+        pending.push_back(pb);
+        continue;
+      }
+      BodySpec& bs = pb.spec;
+      bs.velocity = b.vec3("velocity", Vec3::Zero());
+      bs.spin = b.vec3("spin", Vec3::Zero());
+      bs.gravity = b.boolean("gravity", true);
+      if (b.has("density")) {
+        pb.density = b.number("density");
+        b.require(pb.density > 0, "density", "must be > 0 (kg/m^3)");
+        for (const char* k : {"mass", "centre_of_mass", "inertia", "principal_moments"})
+          b.require(!b.has(k), k,
+                    "give either density (mass properties from the body's closed "
+                    "meshes) or mass, centre_of_mass and inertia, not both");
+      } else {
+        bs.mass = b.number("mass");
+        b.require(bs.mass > 0, "mass", "must be > 0 (kg)");
+        bs.com = b.vec3("centre_of_mass");
+        if (b.has("principal_moments")) {
+          const Vec3 m = b.vec3("principal_moments");
+          bs.inertia = m.asDiagonal();
+          b.require(!b.has("inertia"), "inertia", "give inertia or principal_moments, not both");
+        } else {
+          const std::vector<double> v = b.numbers("inertia");
+          b.require(v.size() == 9 || v.size() == 3, "inertia",
+                    "must be [Ixx, Iyy, Izz] or the 9 entries of the tensor, row by row (kg m^2)");
+          if (v.size() == 3) {
+            bs.inertia = Vec3(v[0], v[1], v[2]).asDiagonal();
+          } else {
+            for (int r = 0; r < 3; ++r)
+              for (int c = 0; c < 3; ++c) bs.inertia(r, c) = v[3 * r + c];
+            b.require((bs.inertia - bs.inertia.transpose()).norm() <= 1e-12 * bs.inertia.norm(),
+                      "inertia", "must be symmetric");
+          }
+        }
+        // principal moments positive and obeying the triangle inequality I1 + I2 >= I3
+        Eigen::SelfAdjointEigenSolver<Mat3> es(bs.inertia);
+        const Vec3 m = es.eigenvalues();
+        b.require(m.minCoeff() > 0, b.has("inertia") ? "inertia" : "principal_moments",
+                  "principal moments must be > 0 (kg m^2)");
+        b.require(m[0] + m[1] >= m[2] * (1 - 1e-9),
+                  b.has("inertia") ? "inertia" : "principal_moments",
+                  "no rigid body has these moments: the two smaller must sum to at least the "
+                  "largest");
+      }
+      b.finish();
+      pending.push_back(pb);
+    }
+  }
+
   {
     std::size_t i = 0;
     for (TableReader w : top.tables("walls")) {
-      s.walls.push_back(read_wall(w, s, i));
+      s.walls.push_back(read_wall(w, s, i, dir));
       for (std::size_t k = 0; k + 1 < s.walls.size(); ++k)
         if (s.walls[k].name == s.walls.back().name)
           throw InputError(file, "walls." + std::to_string(i) + ".name", s.walls.back().name,
                            "another wall has this name; wall names label the output");
       ++i;
     }
+    // kinematic bodies hand their motion to their walls; dynamic ones are renumbered
+    std::vector<int> dynamic_index(pending.size(), -1);
+    for (std::size_t k = 0; k < pending.size(); ++k)
+      if (!pending[k].kinematic) {
+        dynamic_index[k] = int(s.bodies.size());
+        s.bodies.push_back(pending[k].spec);
+      }
+    std::vector<int> walls_of(pending.size(), 0);
+    for (Wall& w : s.walls) {
+      if (w.body < 0) continue;
+      ++walls_of[w.body];
+      if (pending[w.body].kinematic) {
+        w.motion = pending[w.body].motion;
+        w.body = -1;
+      } else {
+        w.body = dynamic_index[w.body];
+      }
+    }
+    for (std::size_t k = 0; k < pending.size(); ++k) {
+      if (walls_of[k] == 0)
+        throw InputError(
+            file, pending[k].prefix + ".name", pending[k].spec.name,
+            "no wall belongs to this body (give walls body = \"" + pending[k].spec.name + "\")");
+      if (pending[k].kinematic || pending[k].density == 0) continue;
+      // mass properties of the union of the body's closed meshes, placed as at t = 0
+      TriangleMesh all;
+      for (const Wall& w : s.walls) {
+        if (w.body != dynamic_index[k]) continue;
+        if (w.shape != WallShape::kMesh) continue;
+        const std::uint32_t base = all.vertices.size();
+        for (const Vec3& v : w.mesh->mesh.vertices)
+          all.vertices.push_back(w.origin0 + w.frame0 * v);
+        for (auto t : w.mesh->mesh.triangles)
+          all.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+        if (!w.mesh->closed)
+          throw InputError(file, pending[k].prefix + ".density", std::to_string(pending[k].density),
+                           "mass properties need closed meshes, but wall '" + w.name + "' (" +
+                               w.mesh->mesh.source +
+                               ") is open: " + std::to_string(boundary_edge_count(w.mesh->mesh)) +
+                               " boundary edges; give mass, centre_of_mass and inertia instead");
+      }
+      if (all.triangles.empty())
+        throw InputError(file, pending[k].prefix + ".density", std::to_string(pending[k].density),
+                         "the body has no mesh wall to compute its mass properties from; give "
+                         "mass, centre_of_mass and inertia instead");
+      const MassProperties mp = mass_properties(all, pending[k].density);
+      BodySpec& bs = s.bodies[dynamic_index[k]];
+      bs.mass = mp.mass;
+      bs.com = mp.centre_of_mass;
+      bs.inertia = mp.inertia_about_com;
+    }
+  }
+
+  for (TableReader j : top.tables("joints")) {
+    JointSpec js;
+    js.name = j.string("name", "joint" + std::to_string(s.joints.size()));
+    const std::string type = j.string("type");
+    j.require(type == "fixed" || type == "prismatic", "type", "must be \"fixed\" or \"prismatic\"");
+    js.kind = type == "fixed" ? JointKind::kFixed : JointKind::kPrismatic;
+    auto body_ref = [&](const char* key, bool world_ok) {
+      const std::string name = j.string(key, world_ok ? "world" : "");
+      if (world_ok && name == "world") return -1;
+      for (std::size_t k = 0; k < pending.size(); ++k)
+        if (pending[k].spec.name == name) {
+          j.require(!pending[k].kinematic, key,
+                    "joints connect dynamic bodies (or a dynamic body and \"world\")");
+          int d = 0;
+          for (std::size_t q = 0; q < k; ++q) d += pending[q].kinematic ? 0 : 1;
+          return d;
+        }
+      j.require(false, key,
+                std::string("no [[bodies]] entry has this name") +
+                    (world_ok ? " (or \"world\" for the fixed frame)" : ""));
+      return -1;
+    };
+    js.body_a = body_ref("body_a", true);
+    js.body_b = body_ref("body_b", false);
+    j.require(js.body_a != js.body_b, "body_b", "must differ from body_a");
+    js.anchor = j.vec3("anchor");
+    if (js.kind == JointKind::kPrismatic) {
+      js.axis = unit(j, "axis", Vec3::UnitZ());
+      js.lower = j.number("lower", js.lower);
+      js.upper = j.number("upper", js.upper);
+      j.require(js.lower <= 0 && js.upper >= 0, "lower",
+                "the limits must bracket the initial extension 0: lower <= 0 <= upper (m)");
+      if (j.has_table("force")) {
+        TableReader f = j.table("force");
+        js.law.preload = f.number("preload", 0.0);
+        js.law.stiffness = f.number("stiffness", 0.0);
+        js.law.damping = f.number("damping", 0.0);
+        f.require(js.law.stiffness >= 0, "stiffness", "must be >= 0 (N/m)");
+        f.require(js.law.damping >= 0, "damping", "must be >= 0 (N s/m)");
+        f.finish();
+      }
+    }
+    j.finish();
+    s.joints.push_back(js);
   }
 
   {
@@ -469,10 +708,19 @@ Scenario load_scenario(const std::filesystem::path& path,
     ProbeSpec ps;
     ps.type = p.string("type");
     p.require(ps.type == "penetration", "type", "unknown probe (known: penetration)");
-    ps.grain = p.string("grain");
-    bool found = false;
-    for (const auto& g : s.grains) found = found || g.name == ps.grain;
-    p.require(found, "grain", "no [[grains.list]] entry has this name");
+    p.require(p.has("grain") != p.has("body"), "grain",
+              "a penetration probe follows one grain or one body: give grain or body");
+    if (p.has("grain")) {
+      ps.grain = p.string("grain");
+      bool found = false;
+      for (const auto& g : s.grains) found = found || g.name == ps.grain;
+      p.require(found, "grain", "no [[grains.list]] entry has this name");
+    } else {
+      ps.body = p.string("body");
+      bool found = false;
+      for (const auto& b : s.bodies) found = found || b.name == ps.body;
+      p.require(found, "body", "no dynamic [[bodies]] entry has this name");
+    }
     ps.column_radius = p.number("column_radius", 0.0);
     p.require(ps.column_radius >= 0, "column_radius", "must be >= 0 (m); 0 = the grain's radius");
     p.finish();

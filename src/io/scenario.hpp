@@ -12,6 +12,7 @@
 #include "core/types.hpp"
 #include "granular/bed.hpp"
 #include "granular/material.hpp"
+#include "rigid/rigid_bodies.hpp"
 #include "walls/wall.hpp"
 
 namespace regolith {
@@ -62,7 +63,8 @@ struct OutputSpec {
 
 struct ProbeSpec {
   std::string type;          // "penetration"
-  std::string grain;         // name of a [[grains.list]] entry
+  std::string grain;         // name of a [[grains.list]] entry, or
+  std::string body;          // name of a dynamic [[bodies]] entry
   double column_radius = 0;  // m, bed surface measured within this distance of the grain's axis
 };
 
@@ -83,7 +85,10 @@ struct Scenario {
   std::map<std::string, std::uint16_t> material_index;
   ContactSettings contact;  // k_n = 0 when derived
   std::vector<MaterialPairOverride> pair_overrides;
-  std::vector<Wall> walls;
+  std::vector<Wall> walls;              // Wall::body indexes `bodies`
+  std::vector<std::string> body_names;  // every [[bodies]] entry (kinematic ones too), in order
+  std::vector<BodySpec> bodies;         // the dynamic bodies, integrated by Bullet
+  std::vector<JointSpec> joints;
 
   std::string grains_checkpoint;  // start from a checkpoint's grains
   BedSpec bed;

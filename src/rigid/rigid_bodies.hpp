@@ -82,10 +82,11 @@ class RigidBodies {
   double extension(std::size_t j) const;
   double extension_rate(std::size_t j) const;
 
-  double kinetic_energy() const;                  // J
-  Vec3 momentum() const;                          // kg m/s
-  Vec3 angular_momentum() const;                  // kg m^2/s about the world origin
-  int hard_stops() const { return hard_stops_; }  // inelastic stop collisions so far
+  double kinetic_energy() const;                   // J
+  Vec3 momentum() const;                           // kg m/s
+  Vec3 angular_momentum() const;                   // kg m^2/s about the world origin
+  int hard_stops() const { return hard_stops_; }   // inelastic stop collisions so far
+  void set_hard_stops(int n) { hard_stops_ = n; }  // restart
 
   BodyState state(std::size_t b) const;
   void set_state(std::size_t b, const BodyState& s);

@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
+#include "walls/mesh_contact.hpp"
 
 namespace regolith {
 
@@ -85,9 +86,28 @@ void check_initial_overlaps(const Scenario& s, const Particles& p, const std::ve
         throw InputError(s.path.string(), "grains", "", m.str());
       }
     }
-  for (const Wall& w : walls)
-    for (std::size_t i = first_checked; i < p.size(); ++i) {
-      const double overlap = p.radius[i] - w.closest(p.position[i]).distance;
+  std::vector<std::uint32_t> cand;
+  for (Wall w : walls) {
+    w.move_to(0.0);  // the pose at t = 0 (a body's wall: where it was given)
+    // a settled bed never saw the walls of bodies: check those against every grain
+    for (std::size_t i = w.body >= 0 ? 0 : first_checked; i < p.size(); ++i) {
+      double overlap = 0;
+      if (w.shape == WallShape::kMesh) {  // through the hierarchy: a mesh may be large
+        const Vec3 local = w.frame.transpose() * (p.position[i] - w.origin);
+        cand.clear();
+        mesh_candidates(*w.mesh, local, p.radius[i], cand);
+        MeshContactPoint mc[kMaxMeshContacts];
+        const int n = mesh_contacts(*w.mesh, local, p.radius[i], cand.data(), cand.size(), mc);
+        for (int k = 0; k < n; ++k) overlap = std::max(overlap, p.radius[i] - mc[k].distance);
+        if (mesh_contains(*w.mesh, local)) {
+          std::ostringstream m;
+          m << "grain " << p.id[i] << " lies inside the closed mesh of wall '" << w.name
+            << "' at the start; move the mesh or the grains";
+          throw InputError(s.path.string(), "grains", "", m.str());
+        }
+      } else {
+        overlap = p.radius[i] - w.closest(p.position[i]).distance;
+      }
       if (overlap > bound * p.radius[i]) {
         std::ostringstream m;
         m << "grain " << p.id[i] << " overlaps wall '" << w.name << "' by " << overlap
@@ -95,6 +115,7 @@ void check_initial_overlaps(const Scenario& s, const Particles& p, const std::ve
         throw InputError(s.path.string(), "grains", "", m.str());
       }
     }
+  }
 }
 
 Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress) {
@@ -145,7 +166,11 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
       soft.k_n *= s.bed.settle_stiffness_factor;
       st.dt /= std::sqrt(s.bed.settle_stiffness_factor);
       // the walls stand still while the bed settles (a shaking floor starts shaking afterwards)
-      std::vector<Wall> still = s.walls;
+      // The walls of dynamic bodies are not there yet: bodies arrive after settling, as
+      // [[grains.list]] grains do.
+      std::vector<Wall> still;
+      for (const Wall& w : s.walls)
+        if (w.body < 0) still.push_back(w);
       for (Wall& w : still) {  // frozen in their pose at t = 0
         w.move_to(0.0);
         w.origin0 = w.origin;
@@ -221,6 +246,7 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
 
   out.sim = std::make_unique<Simulation>(grains, s.walls, s.materials, contact_for(s, d),
                                          s.pair_overrides, settings_for(s, d, threads));
+  if (!s.bodies.empty()) out.sim->attach_bodies(std::make_unique<RigidBodies>(s.bodies, s.joints));
   if (have_start) {
     // keep the bed's grain-grain springs: extend its rows with empty rows for added grains
     CheckpointState carry = start;

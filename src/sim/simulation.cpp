@@ -279,8 +279,113 @@ CheckpointState Simulation::checkpoint(const std::string& scenario_toml) const {
     s.walls[w].wall_name = walls[w].name;
     s.walls[w].grain = wall_lists_[w].grain;
     s.walls[w].history = wall_lists_[w].history;
+    if (walls[w].shape != WallShape::kMesh) continue;
+    // mesh candidate lists and contact slots, as flat doubles (indices are exact in a double)
+    const MeshContactList& m = mesh_lists_[w];
+    const std::string key = "mesh/" + walls[w].name + "/";
+    s.extra[key + "grain"].assign(m.grain.begin(), m.grain.end());
+    s.extra[key + "cand_start"].assign(m.cand_start.begin(), m.cand_start.end());
+    s.extra[key + "cand"].assign(m.cand.begin(), m.cand.end());
+    std::vector<double>& slots = s.extra[key + "slots"];
+    for (const auto& row : m.slots)
+      for (const MeshContactSlot& q : row) {
+        const ContactHistory& h = q.history;
+        slots.insert(slots.end(),
+                     {q.normal.x(), q.normal.y(), q.normal.z(), h.tangential_spring.x(),
+                      h.tangential_spring.y(), h.tangential_spring.z(), h.rolling_spring.x(),
+                      h.rolling_spring.y(), h.rolling_spring.z(), h.twisting_spring});
+      }
+  }
+  if (bodies_) {
+    // per body: pose, velocities, the last pass's forces and the pose at the last rebuild
+    std::vector<double>& b = s.extra["bodies/state"];
+    auto push = [&](const auto& m) { b.insert(b.end(), m.data(), m.data() + m.size()); };
+    for (std::size_t k = 0; k < bodies_->size(); ++k) {
+      const BodyState st = bodies_->state(k);
+      push(st.com);
+      push(st.basis);
+      push(st.velocity);
+      push(st.spin);
+      push(body_force_[k]);
+      push(body_torque_[k]);
+      push(diag_.body_force[k]);
+      push(diag_.body_torque[k]);
+      push(body_com_ref_[k]);
+      push(body_rot_ref_[k]);
+    }
+    s.extra["bodies/hard_stops"] = {double(bodies_->hard_stops())};
   }
   return s;
+}
+
+namespace {
+constexpr std::size_t kBodyStateDoubles = 3 + 9 + 3 + 3 + 3 + 3 + 3 + 3 + 3 + 9;
+}  // namespace
+
+bool Simulation::restore_bodies_and_meshes(const CheckpointState& s) {
+  bool ok = true;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    if (walls[w].shape != WallShape::kMesh) continue;
+    const std::string key = "mesh/" + walls[w].name + "/";
+    auto get = [&](const char* k) -> const std::vector<double>* {
+      auto it = s.extra.find(key + k);
+      return it == s.extra.end() ? nullptr : &it->second;
+    };
+    const auto *grain = get("grain"), *start = get("cand_start"), *cand = get("cand"),
+               *slots = get("slots");
+    if (!grain || !start || !cand || !slots || start->size() != grain->size() + 1 ||
+        slots->size() != grain->size() * kMaxMeshContacts * 10) {
+      ok = false;
+      continue;
+    }
+    MeshContactList& m = mesh_lists_[w];
+    m.grain.assign(grain->begin(), grain->end());
+    m.cand_start.assign(start->begin(), start->end());
+    m.cand.assign(cand->begin(), cand->end());
+    m.slots.resize(m.grain.size());
+    const double* q = slots->data();
+    for (auto& row : m.slots)
+      for (MeshContactSlot& slot : row) {
+        slot.normal = Vec3(q[0], q[1], q[2]);
+        slot.history.tangential_spring = Vec3(q[3], q[4], q[5]);
+        slot.history.rolling_spring = Vec3(q[6], q[7], q[8]);
+        slot.history.twisting_spring = q[9];
+        q += 10;
+      }
+  }
+  if (bodies_) {
+    auto it = s.extra.find("bodies/state");
+    if (it == s.extra.end() || it->second.size() != bodies_->size() * kBodyStateDoubles)
+      return false;
+    const double* q = it->second.data();
+    auto vec = [&]() {
+      const Vec3 v(q[0], q[1], q[2]);
+      q += 3;
+      return v;
+    };
+    auto mat = [&]() {
+      Mat3 m = Eigen::Map<const Mat3>(q);  // column-major, as written
+      q += 9;
+      return m;
+    };
+    for (std::size_t k = 0; k < bodies_->size(); ++k) {
+      BodyState st;
+      st.com = vec();
+      st.basis = mat();
+      st.velocity = vec();
+      st.spin = vec();
+      bodies_->set_state(k, st);
+      body_force_[k] = vec();
+      body_torque_[k] = vec();
+      diag_.body_force[k] = vec();
+      diag_.body_torque[k] = vec();
+      body_com_ref_[k] = vec();
+      body_rot_ref_[k] = mat();
+    }
+    auto hs = s.extra.find("bodies/hard_stops");
+    if (hs != s.extra.end() && hs->second.size() == 1) bodies_->set_hard_stops(int(hs->second[0]));
+  }
+  return ok;
 }
 
 void Simulation::restore(const CheckpointState& s) {
@@ -301,11 +406,19 @@ void Simulation::restore(const CheckpointState& s) {
   bool walls_match = s.walls.size() == walls.size();
   for (std::size_t w = 0; walls_match && w < walls.size(); ++w)
     walls_match = s.walls[w].wall_name == walls[w].name;
+  mesh_lists_.assign(walls.size(), {});
+  if (walls_match && bodies_ && s.extra.count("bodies/state") == 0)
+    walls_match = false;  // a bed checkpoint reused under bodies: the bodies start afresh
   if (walls_match) {
     for (std::size_t w = 0; w < walls.size(); ++w) {
       wall_lists_[w].grain = s.walls[w].grain;
       wall_lists_[w].history = s.walls[w].history;
     }
+    if (!restore_bodies_and_meshes(s))
+      throw InputError("checkpoint", "extra", "",
+                       "the checkpoint's mesh contact lists or body states do not fit this "
+                       "scenario's mesh walls and bodies");
+    move_walls();  // bodies' walls to the restored poses
   } else {
     // A bed reused under other walls: grain-grain history is kept, wall lists start afresh.
     rebuild_wall_lists(grains, walls, settings_.skin, wall_lists_, settings_.threads);

@@ -84,6 +84,7 @@ class Simulation {
   void compute_forces();
   double body_wall_displacement() const;  // m, bound on how far a body's wall moved since rebuild
   void mark_body_poses();
+  bool restore_bodies_and_meshes(const CheckpointState& state);
 
   SimulationSettings settings_;
   std::vector<Material> materials_;

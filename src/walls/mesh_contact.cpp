@@ -155,6 +155,20 @@ MeshContactPoint mesh_closest_point(const MeshGeometry& g, const Vec3& x) {
   return best;
 }
 
+bool mesh_contains(const MeshGeometry& g, const Vec3& x) {
+  if (!g.closed || (x - g.centre).norm() > g.radius) return false;
+  const auto& v = g.mesh.vertices;
+  double omega = 0;
+  for (const auto& tri : g.mesh.triangles) {
+    const Vec3 a = v[tri[0]] - x, b = v[tri[1]] - x, c = v[tri[2]] - x;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    const double num = a.dot(b.cross(c));
+    const double den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+    omega += 2.0 * std::atan2(num, den);
+  }
+  return omega > 2.0 * kPi;  // winding number > 1/2
+}
+
 int mesh_contacts(const MeshGeometry& g, const Vec3& x, double r, const std::uint32_t* cand,
                   std::size_t n, MeshContactPoint* out) {
   constexpr std::size_t kStack = 64;

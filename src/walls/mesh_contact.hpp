@@ -58,6 +58,11 @@ struct MeshContactPoint {
 // diagnostics). The distance is unsigned.
 MeshContactPoint mesh_closest_point(const MeshGeometry& g, const Vec3& x);
 
+// Whether x lies inside a closed mesh: the winding number (sum of the solid angles of the
+// triangles seen from x, Van Oosterom & Strackee 1983, IEEE Trans. Biomed. Eng. 30:125, over
+// 4 pi) exceeds 1/2. Visits every triangle inside the mesh's bounding box test.
+bool mesh_contains(const MeshGeometry& g, const Vec3& x);
+
 constexpr int kMaxMeshContacts = 4;  // distinct contacts of one grain with one mesh
 
 // Contacts of a sphere (centre x, radius r, wall frame) with the candidate triangles

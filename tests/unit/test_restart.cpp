@@ -8,11 +8,14 @@
 
 #include "../support/harness.hpp"
 #include "io/checkpoint.hpp"
+#include "walls/mesh_contact.hpp"
 
 namespace regolith {
 namespace {
 
-std::unique_ptr<Simulation> make(int threads) {
+// With `body`: a meshed 8 mm cube on a Bullet body falls into the grains, held by a prismatic
+// joint to the world along z with a weak spring (its state must come back from the checkpoint).
+std::unique_ptr<Simulation> make(int threads, bool body = false) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Particles p;
@@ -34,6 +37,35 @@ std::unique_ptr<Simulation> make(int threads) {
   side.motion.amplitude = 1e-3;
   side.motion.angular_frequency = 60;
   walls.push_back(side);
+  BodySpec cube;
+  std::vector<JointSpec> joints;
+  if (body) {
+    const TriangleMesh mesh =
+        load_mesh(std::filesystem::path(REGOLITH_SOURCE_DIR) / "geometry" / "unit_cube.obj", 0.008);
+    const MassProperties mp = mass_properties(mesh, 3000);
+    Wall w;
+    w.name = "cube";
+    w.shape = WallShape::kMesh;
+    w.mesh = build_mesh_geometry(mesh);
+    w.origin0 = Vec3(0.015, 0.015, 0.03);
+    w.body = 0;
+    walls.push_back(w);
+    cube.name = "cube";
+    cube.mass = mp.mass;
+    cube.com = w.origin0 + mp.centre_of_mass;
+    cube.inertia = mp.inertia_about_com;
+    cube.velocity = Vec3(0.05, 0, -0.5);
+    cube.spin = Vec3(3, -2, 1);
+    JointSpec j;
+    j.kind = JointKind::kPrismatic;
+    j.body_b = 0;
+    j.anchor = cube.com;
+    j.axis = Vec3::UnitZ();
+    j.lower = -0.05;
+    j.upper = 0.0;
+    j.law.stiffness = 1.0;
+    joints.push_back(j);
+  }
   Material m = testing::material(0.5, 0.5, 0.6, 0.1);
   m.friction_twisting = 0.05;
   auto sim =
@@ -42,6 +74,7 @@ std::unique_ptr<Simulation> make(int threads) {
                                                     RollingModel::kSds, TwistingModel::kSds),
                                    std::vector<MaterialPairOverride>{},
                                    testing::settings(2e-5, Vec3(0, 0, -9.81), 3e-4, threads));
+  if (body) sim->attach_bodies(std::make_unique<RigidBodies>(std::vector<BodySpec>{cube}, joints));
   sim->initialize();
   return sim;
 }
@@ -76,6 +109,35 @@ TEST_P(Restart, BitIdenticalToUninterruptedRun) {
   for (int s = 0; s < n; ++s) resumed->step();
   expect_bit_identical(straight->grains, resumed->grains);
   EXPECT_EQ(straight->time(), resumed->time());
+  std::filesystem::remove(path);
+}
+
+TEST_P(Restart, BitIdenticalWithMeshBodyAndJoint) {
+  const int threads = GetParam();
+  const int n = 1500;  // the cube reaches the grains after ~1000 steps
+  auto straight = make(threads, true);
+  std::int64_t mesh_contacts = 0;
+  for (int s = 0; s < 2 * n; ++s) {
+    straight->step();
+    if (s >= n) mesh_contacts += straight->diagnostics().wall_contacts;
+  }
+  ASSERT_GT(mesh_contacts, 100) << "the cube must touch grains after the restart point";
+
+  auto first = make(threads, true);
+  for (int s = 0; s < n; ++s) first->step();
+  const auto path = std::filesystem::temp_directory_path() / "regolith_restart_body_test.h5";
+  write_checkpoint(path, first->checkpoint("test"));
+  first.reset();
+
+  auto resumed = make(threads, true);
+  resumed->restore(read_checkpoint(path));
+  for (int s = 0; s < n; ++s) resumed->step();
+  expect_bit_identical(straight->grains, resumed->grains);
+  const BodyState a = straight->bodies()->state(0), b = resumed->bodies()->state(0);
+  EXPECT_EQ(std::memcmp(a.com.data(), b.com.data(), sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.basis.data(), b.basis.data(), sizeof(Mat3)), 0);
+  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.spin.data(), b.spin.data(), sizeof(Vec3)), 0);
   std::filesystem::remove(path);
 }
 
