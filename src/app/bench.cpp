@@ -6,11 +6,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <string>
+#include <tuple>
 
 #include "app/commands.hpp"
 #include "app/progress.hpp"
 #include "sim/setup.hpp"
+#include "walls/mesh_contact.hpp"
 
 namespace regolith {
 
@@ -25,7 +28,74 @@ double status_kb(const std::string& field) {
   return 0;
 }
 
-Scenario bench_scenario(std::size_t grains, const std::string& cache) {
+// The container as one open mesh ("cup") of about 10,000 triangles: a wavy floor
+// z = 2 mm sin(2 pi x / 4 cm) sin(2 pi y / 4 cm) on a 50 x 50 grid (skinny-free but nowhere
+// coplanar: convex and concave edges everywhere) and four flat sides 1 m tall on 10 x 62 grids.
+TriangleMesh bench_cup(double side) {
+  TriangleMesh m;
+  m.source = "bench cup";
+  const double height = 1.0;
+  auto floor_z = [](double x, double y) {
+    return 2e-3 * std::sin(2 * kPi * x / 0.04) * std::sin(2 * kPi * y / 0.04);
+  };
+  // vertex lattice on each face; shared edges of faces are welded by construction
+  const int nf = 50, ns = 10, nh = 62;
+  std::map<std::tuple<long, long, long>, std::uint32_t> index;
+  auto vertex = [&](double x, double y, double z) {
+    const auto key =
+        std::make_tuple(std::lround(x * 1e7), std::lround(y * 1e7), std::lround(z * 1e7));
+    auto it = index.find(key);
+    if (it != index.end()) return it->second;
+    const std::uint32_t i = std::uint32_t(m.vertices.size());
+    m.vertices.emplace_back(x, y, z);
+    index[key] = i;
+    return i;
+  };
+  auto quad = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
+    m.triangles.push_back({a, b, c});  // a-b-c-d counter-clockwise seen from the grains
+    m.triangles.push_back({a, c, d});
+  };
+  for (int i = 0; i < nf; ++i)
+    for (int j = 0; j < nf; ++j) {
+      const double x0 = side * i / nf, x1 = side * (i + 1) / nf;
+      const double y0 = side * j / nf, y1 = side * (j + 1) / nf;
+      quad(vertex(x0, y0, floor_z(x0, y0)), vertex(x1, y0, floor_z(x1, y0)),
+           vertex(x1, y1, floor_z(x1, y1)), vertex(x0, y1, floor_z(x0, y1)));
+    }
+  // sides: the floor's boundary vertices continue upwards; the first row joins the floor edge
+  auto side_strip = [&](auto point) {  // point(u in [0,1], z) along one side
+    for (int i = 0; i < nf; i += nf / ns)
+      for (int k = 0; k < nh; ++k) {
+        const double u0 = double(i) / nf, u1 = double(i + nf / ns) / nf;
+        auto at = [&](double u, int kk) {
+          const Vec3 p0 = point(u, 0.0);
+          const double z = kk == 0 ? floor_z(p0.x(), p0.y()) : height * kk / nh;
+          const Vec3 p = point(u, z);
+          return vertex(p.x(), p.y(), p.z());
+        };
+        // the floor edge between u0 and u1 has nf/ns floor vertices: fan them into the strip
+        if (k == 0) {
+          const std::uint32_t top0 = at(u0, 1), top1 = at(u1, 1);
+          std::uint32_t prev = at(u0, 0);
+          for (int q = 1; q <= nf / ns; ++q) {
+            const std::uint32_t next = at(double(i + q) / nf, 0);
+            m.triangles.push_back({prev, next, top0});
+            prev = next;
+          }
+          m.triangles.push_back({prev, top1, top0});
+        } else {
+          quad(at(u0, k), at(u1, k), at(u1, k + 1), at(u0, k + 1));
+        }
+      }
+  };
+  side_strip([&](double u, double z) { return Vec3(side * (1 - u), 0, z); });     // y = 0
+  side_strip([&](double u, double z) { return Vec3(side, side * (1 - u), z); });  // x = side
+  side_strip([&](double u, double z) { return Vec3(side * u, side, z); });        // y = side
+  side_strip([&](double u, double z) { return Vec3(0, side * u, z); });           // x = 0
+  return m;
+}
+
+Scenario bench_scenario(std::size_t grains, const std::string& cache, bool mesh) {
   Scenario s;
   s.path = "bench";
   s.name = "bench";
@@ -49,7 +119,7 @@ Scenario bench_scenario(std::size_t grains, const std::string& cache) {
   const Vec3 points[] = {Vec3::Zero(), Vec3::Zero(), Vec3(side, 0, 0), Vec3::Zero(),
                          Vec3(0, side, 0)};
   const char* names[] = {"floor", "x_lo", "x_hi", "y_lo", "y_hi"};
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < (mesh ? 0 : 5); ++k) {
     Wall w;
     w.name = names[k];
     w.shape = WallShape::kPlane;
@@ -62,6 +132,13 @@ Scenario bench_scenario(std::size_t grains, const std::string& cache) {
     w.frame0.col(2) = e3;
     s.walls.push_back(w);
   }
+  if (mesh) {
+    Wall w;
+    w.name = "cup";
+    w.shape = WallShape::kMesh;
+    w.mesh = build_mesh_geometry(bench_cup(side));
+    s.walls.push_back(w);
+  }
   s.bed.enabled = true;
   s.bed.count = grains;
   s.bed.size.kind = SizeDistribution::Kind::kUniform;
@@ -72,14 +149,14 @@ Scenario bench_scenario(std::size_t grains, const std::string& cache) {
   // step) because grains fall ~0.5 m; the timed run then uses k_n = 2e4 N/m
   s.bed.region.lattice = BedRegion::Lattice::kCubic;
   s.bed.settle_stiffness_factor = 4.0;
-  s.bed.region.lo = Vec3::Zero();
+  s.bed.region.lo = Vec3(0, 0, mesh ? 2.5e-3 : 0.0);  // above the wavy floor's crests
   s.bed.region.hi = Vec3(side, side, 5.0);
   s.bed.gap = 0.0;
   s.bed.settle_time_max = 1.2;  // s
-  s.bed.save = cache + "/bed_" + std::to_string(grains) + ".h5";
+  s.bed.save = cache + "/bed_" + std::to_string(grains) + (mesh ? "_cup" : "") + ".h5";
   // what the cached bed depends on beyond k_n, dt and skin (scenario files get this from TOML)
   s.bed_inputs = "bench v2: uniform 4.5-5.5 mm, cubic fill, settle stiffness x4, N = " +
-                 std::to_string(grains);
+                 std::to_string(grains) + (mesh ? ", mesh cup v1" : "");
   s.duration = 1.0;
   return s;
 }
@@ -88,7 +165,10 @@ Scenario bench_scenario(std::size_t grains, const std::string& cache) {
 
 int command_bench(const BenchOptions& o) {
   std::filesystem::create_directories(o.bed_cache);
-  const Scenario s = bench_scenario(o.grains, o.bed_cache);
+  const Scenario s = bench_scenario(o.grains, o.bed_cache, o.mesh);
+  if (o.mesh)
+    std::printf("bench: container = one mesh of %zu triangles (wavy floor, flat sides)\n",
+                s.walls[0].mesh->mesh.triangles.size());
   ProgressLine settle_line("settling bench bed", s.bed.settle_time_max, 2.0);
   Setup setup = build_setup(s, o.threads, [&](double t, long long step, double ke, double thr) {
     char extra[96];
@@ -101,11 +181,12 @@ int command_bench(const BenchOptions& o) {
   for (int k = 0; k < 2000; ++k) sim.step();
   sim.profile().reset();
   const auto rebuilds0 = sim.neighbours().rebuilds;
-  double contacts = 0;
+  double contacts = 0, wall_contacts = 0;
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < o.steps; ++k) {
     sim.step();
     contacts += double(sim.diagnostics().contacts + sim.diagnostics().wall_contacts);
+    wall_contacts += double(sim.diagnostics().wall_contacts);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double n = double(sim.grains.size());
@@ -114,6 +195,7 @@ int command_bench(const BenchOptions& o) {
               o.threads, o.steps, wall, setup.bed_from_cache ? "from cache" : "settled now");
   std::printf("contacts per grain: %.2f (grain-grain pairs and wall contacts, counted once)\n",
               contacts / o.steps / n);
+  std::printf("wall%s contacts per step: %.0f\n", o.mesh ? " (mesh)" : "", wall_contacts / o.steps);
   std::printf("neighbour list entries per grain: %.2f (skin %.3g m)\n",
               double(sim.neighbours().pair_count()) / n, sim.settings().skin);
   std::printf("neighbour rebuilds: %lld\n",

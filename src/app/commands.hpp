@@ -23,6 +23,7 @@ struct BenchOptions {
   int threads = 1;
   int steps = 2000;
   std::string bed_cache = "out/bench";
+  bool mesh = false;  // the container as one ~10,000-triangle mesh instead of five planes
 };
 int command_bench(const BenchOptions& o);
 

@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--grains", bench.grains, "number of grains")->capture_default_str();
   bench_cmd->add_option("--threads", bench.threads, "OpenMP threads")->capture_default_str();
   bench_cmd->add_option("--steps", bench.steps, "timed steps")->capture_default_str();
+  bench_cmd->add_flag("--mesh", bench.mesh,
+                      "container as one ~10,000-triangle mesh (wavy floor) instead of planes");
   bench_cmd->add_option("--bed-cache", bench.bed_cache, "folder for the settled beds")
       ->capture_default_str();
 

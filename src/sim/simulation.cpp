@@ -102,10 +102,7 @@ void Simulation::step() {
     ScopedStage s(profile_, Stage::kWalls);
     move_walls();  // 3. walls to their prescribed pose, or their body's, at the new time
   }
-  {
-    ScopedStage s(profile_, Stage::kNeighbour);
-    update_lists();  // 4. rebuild the lists only when the skin may have been closed
-  }
+  update_lists();    // 4. rebuild the lists only when the skin may have been closed
   compute_forces();  // 5. gravity, grain-grain, grain-wall and grain-mesh contacts; body sums
   {
     ScopedStage s(profile_, Stage::kIntegrate);
@@ -170,14 +167,20 @@ void Simulation::move_walls() {
 }
 
 void Simulation::update_lists() {
-  double wall_move = body_wall_displacement();
-  for (const Wall& w : walls)
-    if (w.body < 0)
-      wall_move = std::max(wall_move, w.displacement_bound(last_rebuild_time_, time_));
-  if (!neighbours_.needs_rebuild(grains, wall_move)) return;
-  neighbours_.rebuild(grains, settings_.threads);
-  rebuild_wall_lists(grains, walls, settings_.skin, wall_lists_, settings_.threads);
-  rebuild_mesh_lists(grains, walls, settings_.skin, mesh_lists_, settings_.threads);
+  {
+    ScopedStage s(profile_, Stage::kNeighbour);
+    double wall_move = body_wall_displacement();
+    for (const Wall& w : walls)
+      if (w.body < 0)
+        wall_move = std::max(wall_move, w.displacement_bound(last_rebuild_time_, time_));
+    if (!neighbours_.needs_rebuild(grains, wall_move)) return;
+    neighbours_.rebuild(grains, settings_.threads);
+    rebuild_wall_lists(grains, walls, settings_.skin, wall_lists_, settings_.threads);
+  }
+  {
+    ScopedStage s(profile_, Stage::kMeshContacts);  // FCL culling counts as mesh contact work
+    rebuild_mesh_lists(grains, walls, settings_.skin, mesh_lists_, settings_.threads);
+  }
   last_rebuild_time_ = time_;
   mark_body_poses();
 }
