@@ -18,6 +18,12 @@ regolith_bad_input(unknown_model "key 'contact\\.rolling' = 'springy': unknown r
 regolith_bad_input(missing_file "scenario: File does not exist" validate ${B}/no_such_file.toml)
 regolith_bad_input(unstable_run "unstable at t = .*maximum overlap .*last good checkpoint is kept" run ${B}/unstable.toml --out ${CMAKE_CURRENT_BINARY_DIR}/out_unstable)
 set_tests_properties(cli.unstable_run PROPERTIES ENVIRONMENT "EXPECT_FILE=${CMAKE_CURRENT_BINARY_DIR}/out_unstable/unstable_checkpoint.h5")
+regolith_bad_input(open_mesh_mass "open_mesh_density\\.toml: key 'bodies\\.0\\.density' = 1000.*mass properties need closed meshes, but wall 'plate' .*is open: 44 boundary edges" validate ${B}/open_mesh_density.toml)
+regolith_bad_input(unknown_body "unknown_body\\.toml: key 'walls\\.1\\.body' = 'nobody': no \\[\\[bodies\\]\\] entry" validate ${B}/unknown_body.toml)
+regolith_bad_input(missing_mesh "missing_mesh\\.toml: key 'walls\\.1\\.file' = \"geometry/no_such_mesh\\.stl\": no such mesh file" validate ${B}/missing_mesh.toml)
+regolith_bad_input(degenerate_mesh "degenerate_mesh\\.toml: key 'walls\\.1\\.file' = \"degenerate\\.obj\": .*degenerate\\.obj: triangle 2 .*line 9.* is degenerate" validate ${B}/degenerate_mesh.toml)
+regolith_bad_input(impossible_inertia "bad_inertia\\.toml: key 'bodies\\.0\\.principal_moments' = .*no rigid body has these moments" validate ${B}/bad_inertia.toml)
+regolith_bad_input(grain_inside_mesh "grain_inside_mesh\\.toml: key 'grains': grain 0 lies inside the closed mesh of wall 'box'" run ${B}/grain_inside_mesh.toml --out ${CMAKE_CURRENT_BINARY_DIR}/out_inside)
 
 add_test(NAME cli.bundled_scenarios_validate
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_scenarios.sh $<TARGET_FILE:regolith>
