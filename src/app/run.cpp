@@ -1,4 +1,5 @@
 // `regolith run` and `regolith validate`.
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -206,6 +207,13 @@ int command_validate(const std::string& file, const std::vector<std::string>& ov
             << s.joints.size() << " joints, " << s.materials.size() << " materials, duration "
             << s.duration << " s\n"
             << describe(d, s);
+  for (const BodySpec& b : s.bodies) {
+    const Eigen::SelfAdjointEigenSolver<Mat3> es(b.inertia);
+    const Vec3 m = es.eigenvalues();
+    std::cout << "body '" << b.name << "': mass " << b.mass << " kg, centre of mass (" << b.com.x()
+              << ", " << b.com.y() << ", " << b.com.z() << ") m, principal moments (" << m.x()
+              << ", " << m.y() << ", " << m.z() << ") kg m^2\n";
+  }
   return 0;
 }
 

@@ -1,0 +1,161 @@
+// Scenario reading of [[bodies]], mesh walls and [[joints]]: mass properties from a closed mesh
+// and a density, kinematic bodies handing their motion to their walls, body and joint indices.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "io/scenario.hpp"
+#include "walls/mesh_contact.hpp"
+
+namespace regolith {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path write_scenario(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+const char* kScenario = R"(
+[simulation]
+duration = 0.01
+gravity = [0.0, 0.0, -9.81]
+[materials.glass]
+preset = "glass_beads"
+[contact]
+k_n = 1e4
+[timestep]
+dt = 2e-6
+
+[[bodies]]
+name = "turntable"
+kind = "kinematic"
+motion = { type = "rotation", angular_velocity = 2.0, axis = [0.0, 0.0, 1.0] }
+
+[[bodies]]
+name = "spacecraft"
+mass = 1280.0
+centre_of_mass = [0.0, 0.0, 2.0]
+principal_moments = [500.0, 600.0, 700.0]
+velocity = [0.0, 0.0, -0.1]
+
+[[bodies]]
+name = "head"
+density = 2000.0
+spin = [0.0, 0.0, 1.0]
+
+[[walls]]
+name = "table"
+type = "disk"
+center = [0.0, 0.0, 0.0]
+radius = 0.1
+material = "glass"
+body = "turntable"
+
+[[walls]]
+name = "spacecraft"
+type = "shell"
+center = [0.0, 0.0, 2.0]
+radius = 0.5
+side = "outer"
+material = "glass"
+body = "spacecraft"
+
+[[walls]]
+name = "head"
+type = "mesh"
+file = "geometry/unit_cube.obj"
+scale = 0.1
+position = [0.3, 0.2, 1.0]
+rotation_axis = [0.0, 0.0, 1.0]
+rotation_angle = 0.7
+material = "glass"
+body = "head"
+
+[[walls]]
+name = "head_rim"
+type = "disk"
+center = [0.3, 0.2, 0.95]
+radius = 0.08
+material = "glass"
+body = "head"
+
+[[joints]]
+name = "arm"
+type = "prismatic"
+body_a = "spacecraft"
+body_b = "head"
+anchor = [0.3, 0.2, 1.5]
+axis = [0.0, 0.0, -1.0]
+lower = -0.15
+upper = 0.0
+force = { preload = 67.0 }
+
+[[grains.list]]
+position = [0.0, 0.0, 0.5]
+radius = 1e-3
+material = "glass"
+)";
+
+TEST(ScenarioBodies, BodiesWallsAndJointsAreRead) {
+  const fs::path p = write_scenario("regolith_bodies.toml", kScenario);
+  const Scenario s = load_scenario(p, {});
+  ASSERT_EQ(s.body_names.size(), 3u);
+  ASSERT_EQ(s.bodies.size(), 2u);  // the kinematic one is not integrated
+  EXPECT_EQ(s.bodies[0].name, "spacecraft");
+  EXPECT_EQ(s.bodies[1].name, "head");
+  // the kinematic body's wall took its motion and belongs to no dynamic body
+  EXPECT_EQ(s.walls[0].body, -1);
+  EXPECT_EQ(s.walls[0].motion.kind, MotionKind::kRotation);
+  EXPECT_DOUBLE_EQ(s.walls[0].motion.angular_velocity, 2.0);
+  EXPECT_EQ(s.walls[1].body, 0);
+  EXPECT_EQ(s.walls[2].body, 1);
+  EXPECT_EQ(s.walls[3].body, 1);
+  // given mass properties
+  EXPECT_DOUBLE_EQ(s.bodies[0].mass, 1280.0);
+  EXPECT_DOUBLE_EQ(s.bodies[0].inertia(1, 1), 600.0);
+  // from the mesh: a 10 cm cube of 2000 kg/m^3, centred at its position, I = m a^2 / 6 about
+  // any axis through its centre (a cube's inertia is isotropic, so the rotation cannot show)
+  const BodySpec& head = s.bodies[1];
+  EXPECT_NEAR(head.mass, 2.0, 1e-12);
+  EXPECT_LT((head.com - Vec3(0.3, 0.2, 1.0)).norm(), 1e-12);
+  EXPECT_LT((head.inertia - Mat3::Identity() * (2.0 * 0.01 / 6)).norm(), 1e-12);
+  EXPECT_DOUBLE_EQ(head.spin.z(), 1.0);
+  // the mesh wall is placed: a vertex of the file (0.5, 0.5, 0.5) m x 0.1, rotated, moved
+  ASSERT_EQ(s.walls[2].shape, WallShape::kMesh);
+  EXPECT_TRUE(s.walls[2].mesh->closed);
+  EXPECT_LT((s.walls[2].origin0 - Vec3(0.3, 0.2, 1.0)).norm(), 1e-15);
+  EXPECT_NEAR(s.walls[2].frame0(0, 0), std::cos(0.7), 1e-15);
+  // the joint: dynamic indices, limits, force law
+  ASSERT_EQ(s.joints.size(), 1u);
+  EXPECT_EQ(s.joints[0].kind, JointKind::kPrismatic);
+  EXPECT_EQ(s.joints[0].body_a, 0);
+  EXPECT_EQ(s.joints[0].body_b, 1);
+  EXPECT_DOUBLE_EQ(s.joints[0].lower, -0.15);
+  EXPECT_DOUBLE_EQ(s.joints[0].law.preload, 67.0);
+  EXPECT_LT((s.joints[0].axis - Vec3(0, 0, -1)).norm(), 1e-15);
+  // the walls of dynamic bodies are not in the settled bed's fingerprint; the kinematic one is
+  EXPECT_EQ(s.bed_inputs.find("spacecraft"), std::string::npos);
+  EXPECT_NE(s.bed_inputs.find("table"), std::string::npos);
+  fs::remove(p);
+}
+
+TEST(ScenarioBodies, JointToKinematicBodyIsRefused) {
+  std::string text = kScenario;
+  text.replace(text.find("body_a = \"spacecraft\""), 21, "body_a = \"turntable\" ");
+  const fs::path p = write_scenario("regolith_bodies_bad.toml", text);
+  try {
+    load_scenario(p, {});
+    ADD_FAILURE() << "a joint to a kinematic body was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("joints.0.body_a"), std::string::npos) << e.what();
+  }
+  fs::remove(p);
+}
+
+}  // namespace
+}  // namespace regolith
