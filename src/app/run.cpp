@@ -191,6 +191,22 @@ std::vector<std::vector<Vec3>> mesh_vertices(const Simulation& sim) {
   return out;
 }
 
+std::vector<std::string> contact_bodies(const Scenario& s) {
+  std::vector<std::string> names;
+  if (s.output.body_contacts)
+    for (const BodySpec& b : s.bodies) names.push_back(b.name);
+  return names;
+}
+
+std::vector<OutputContact> body_contacts(const Simulation& sim) {
+  std::vector<OutputContact> out;
+  out.reserve(sim.contact_records().size());
+  for (const ContactRecord& r : sim.contact_records())
+    out.push_back(
+        {sim.walls[r.wall].body, sim.grains.id[r.grain], r.point, r.normal, r.force, r.overlap});
+  return out;
+}
+
 std::int64_t every(double interval, double fallback, double dt) {
   const double i = interval > 0 ? interval : fallback;
   return std::max<std::int64_t>(1, std::llround(i / dt));
@@ -259,7 +275,7 @@ int command_run(const RunOptions& o) {
   std::vector<std::string> material_names;
   for (const Material& m : s.materials) material_names.push_back(m.name);
   RunOutput out(o.out_dir, stem, header.str(), material_names, sim.grains, columns_for(sim, probes),
-                meshes_for(sim));
+                meshes_for(sim), contact_bodies(s));
 
   const double dt = sim.settings().dt;
   const std::int64_t total_steps = std::llround(s.duration / dt);
@@ -268,10 +284,18 @@ int command_run(const RunOptions& o) {
   const std::int64_t ckpt_every = every(s.output.checkpoint_interval, s.duration / 10, dt);
   const fs::path ckpt_path = fs::path(o.out_dir) / (s.name + "_checkpoint.h5");
 
+  const bool record_contacts = !contact_bodies(s).empty();
+  // record the contacts only in the force pass of a step that ends on a snapshot
+  auto arm_recording = [&](std::int64_t next) {
+    if (record_contacts) sim.set_contact_recording(next % snap_every == 0);
+  };
   auto emit = [&](std::int64_t k) {
     ScopedStage st(sim.profile(), Stage::kOutput);
     if (k % row_every == 0) out.append_row(sim.time(), k, row_for(sim, probes));
-    if (k % snap_every == 0) out.write_snapshot(sim.time(), k, sim.grains, mesh_vertices(sim));
+    if (k % snap_every == 0) {
+      out.write_snapshot(sim.time(), k, sim.grains, mesh_vertices(sim));
+      if (record_contacts) out.write_contacts(sim.time(), k, body_contacts(sim));
+    }
     if (k % ckpt_every == 0 && k > 0) write_checkpoint(ckpt_path, sim.checkpoint(s.resolved_toml));
   };
   if (o.restart.empty()) emit(sim.step_index());  // a restart's first state is already on file
@@ -281,6 +305,7 @@ int command_run(const RunOptions& o) {
   const std::int64_t first = sim.step_index();
   try {
     while (sim.step_index() < total_steps) {
+      arm_recording(sim.step_index() + 1);
       sim.step();
       emit(sim.step_index());
       line.update(sim.time(), sim.step_index(), sim.grains.size());

@@ -147,6 +147,9 @@ struct RunOutput::Impl : hdf5::CheckedWriter {
   Hid snap_time, snap_step, snap_position, snap_velocity, snap_spin;
   std::vector<OutputMesh> meshes;
   std::vector<Hid> snap_mesh_vertices;  // (snapshot, vertex, xyz) per mesh
+  bool contacts_on = false;
+  hsize_t contact_rows = 0;
+  Hid c_time, c_step, c_body, c_grain, c_point, c_normal, c_force, c_overlap;
   Hid ts_time, ts_step;
   std::vector<Hid> ts_columns;  // same order as `columns`
 
@@ -377,7 +380,8 @@ struct RunOutput::Impl : hdf5::CheckedWriter {
 RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
                      const std::string& resolved_scenario_toml,
                      const std::vector<std::string>& material_names, const Particles& grains,
-                     std::vector<TimeSeriesColumn> columns, std::vector<OutputMesh> meshes)
+                     std::vector<TimeSeriesColumn> columns, std::vector<OutputMesh> meshes,
+                     std::vector<std::string> contact_bodies)
     : impl_(std::make_unique<Impl>()) {
   // ':' separates file and dataset in the XDMF file's HDF references.
   if (stem.empty() || stem.find_first_of("/:") != std::string::npos)
@@ -506,6 +510,34 @@ RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
     }
   }
 
+  if (!contact_bodies.empty()) {  // per-contact records of the bodies, on request
+    o.contacts_on = true;
+    Hid g = o.checked(H5Gcreate2(o.file, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      H5Gclose, "create group /contacts");
+    std::size_t longest = 1;
+    for (const auto& b : contact_bodies) longest = std::max(longest, b.size());
+    std::string buf(contact_bodies.size() * longest, '\0');
+    for (std::size_t i = 0; i < contact_bodies.size(); ++i)
+      buf.replace(i * longest, contact_bodies[i].size(), contact_bodies[i]);
+    Hid type = string_type(longest);
+    const hsize_t dims[1] = {contact_bodies.size()};
+    o.write_fixed(g, "body_names", type, type, 1, dims, buf.data(), "",
+                  "names of the dynamic bodies; /contacts/body indexes this list");
+    const hsize_t three[1] = {3};
+    auto col = [&](const char* name, hid_t t, int rank, const char* unit, const char* what) {
+      return o.create_extensible(g, name, t, rank, rank == 2 ? three : nullptr, kRowsPerChunk, 0,
+                                 H5P_DEFAULT, unit, what);
+    };
+    o.c_time = col("time", H5T_IEEE_F64LE, 1, "s", "simulated time of the contact's step");
+    o.c_step = col("step", H5T_STD_I64LE, 1, "1", "step of the contact");
+    o.c_body = col("body", H5T_STD_I32LE, 1, "1", "index into /contacts/body_names");
+    o.c_grain = col("grain_id", H5T_STD_I64LE, 1, "1", "id of the grain (as /grains/id)");
+    o.c_point = col("point", H5T_IEEE_F64LE, 2, "m", "contact point");
+    o.c_normal = col("normal", H5T_IEEE_F64LE, 2, "1", "unit normal, from the grain to the body");
+    o.c_force = col("force", H5T_IEEE_F64LE, 2, "N", "force of the grain on the body");
+    o.c_overlap = col("overlap", H5T_IEEE_F64LE, 1, "m", "overlap of grain and wall");
+  }
+
   // Every object exists now; from here on the file only grows, and readers may open it.
   o.check(H5Fstart_swmr_write(o.file), "start SWMR writing");
 
@@ -545,6 +577,9 @@ RunOutput::~RunOutput() {
   o.snap_velocity.reset();
   o.snap_spin.reset();
   o.snap_mesh_vertices.clear();
+  for (Hid* h : {&o.c_time, &o.c_step, &o.c_body, &o.c_grain, &o.c_point, &o.c_normal, &o.c_force,
+                 &o.c_overlap})
+    h->reset();
   o.ts_time.reset();
   o.ts_step.reset();
   o.ts_columns.clear();
@@ -552,6 +587,37 @@ RunOutput::~RunOutput() {
   const hid_t file = o.file.release();
   if (file >= 0 && H5Fclose(file) < 0)
     std::cerr << "regolith: closing " << o.h5_path.string() << ": " << hdf5_error_text() << "\n";
+}
+
+void RunOutput::write_contacts(double time_s, std::int64_t step,
+                               const std::vector<OutputContact>& c) {
+  Impl& o = *impl_;
+  if (!o.contacts_on) throw std::logic_error("RunOutput::write_contacts: contacts not enabled");
+  QuietHdf5Errors quiet;
+  const hsize_t n = c.size();
+  std::vector<double> t(n, time_s), overlap(n);
+  std::vector<std::int64_t> st(n, step), grain(n);
+  std::vector<std::int32_t> body(n);
+  std::vector<Vec3> point(n), normal(n), force(n);
+  for (hsize_t k = 0; k < n; ++k) {
+    body[k] = c[k].body;
+    grain[k] = c[k].grain_id;
+    point[k] = c[k].point;
+    normal[k] = c[k].normal;
+    force[k] = c[k].force;
+    overlap[k] = c[k].overlap;
+  }
+  const hsize_t r = o.contact_rows;
+  o.append(o.c_step, 1, r, n, H5T_NATIVE_INT64, st.data(), "/contacts/step");
+  o.append(o.c_body, 1, r, n, H5T_NATIVE_INT32, body.data(), "/contacts/body");
+  o.append(o.c_grain, 1, r, n, H5T_NATIVE_INT64, grain.data(), "/contacts/grain_id");
+  o.append(o.c_point, 2, r, n, H5T_NATIVE_DOUBLE, point.data(), "/contacts/point");
+  o.append(o.c_normal, 2, r, n, H5T_NATIVE_DOUBLE, normal.data(), "/contacts/normal");
+  o.append(o.c_force, 2, r, n, H5T_NATIVE_DOUBLE, force.data(), "/contacts/force");
+  o.append(o.c_overlap, 1, r, n, H5T_NATIVE_DOUBLE, overlap.data(), "/contacts/overlap");
+  // time last: a SWMR reader sizing the table by /contacts/time finds the other columns complete
+  o.append(o.c_time, 1, r, n, H5T_NATIVE_DOUBLE, t.data(), "/contacts/time");
+  o.contact_rows += n;
 }
 
 void RunOutput::write_snapshot(double time_s, std::int64_t step, const Particles& grains,

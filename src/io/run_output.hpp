@@ -33,6 +33,16 @@ struct OutputMesh {
   std::size_t vertex_count = 0;
 };
 
+// One grain-body contact, for the per-contact record (`output.body_contacts`).
+struct OutputContact {
+  std::int32_t body;      // index into the names given to the constructor
+  std::int64_t grain_id;  // user-visible grain id
+  Vec3 point;             // m
+  Vec3 normal;            // unit, from the grain towards the body
+  Vec3 force;             // N, on the body
+  double overlap;         // m
+};
+
 class RunOutput {
  public:
   // Creates DIR (if needed), DIR/STEM.h5, DIR/STEM.xdmf and DIR/STEM_timeseries.csv.
@@ -41,7 +51,8 @@ class RunOutput {
   RunOutput(const std::filesystem::path& dir, const std::string& stem,
             const std::string& resolved_scenario_toml,
             const std::vector<std::string>& material_names, const Particles& grains,
-            std::vector<TimeSeriesColumn> columns, std::vector<OutputMesh> meshes = {});
+            std::vector<TimeSeriesColumn> columns, std::vector<OutputMesh> meshes = {},
+            std::vector<std::string> contact_bodies = {});
   ~RunOutput();
   RunOutput(const RunOutput&) = delete;
   RunOutput& operator=(const RunOutput&) = delete;
@@ -50,6 +61,9 @@ class RunOutput {
   // the order given to the constructor, in world coordinates) and flushes the file.
   void write_snapshot(double time_s, std::int64_t step, const Particles& grains,
                       const std::vector<std::vector<Vec3>>& mesh_vertices = {});
+  // Appends the contacts of one step to /contacts (only if the constructor was given
+  // contact_bodies), each row stamped with the time and step.
+  void write_contacts(double time_s, std::int64_t step, const std::vector<OutputContact>& c);
   // Appends one row: `values` holds the columns in order, vectors as 3 consecutive numbers,
   // quaternions as 4.
   void append_row(double time_s, std::int64_t step, const std::vector<double>& values);

@@ -697,6 +697,7 @@ Scenario load_scenario(const std::filesystem::path& path,
     o.timeseries_interval = t.number("timeseries_interval", o.timeseries_interval);
     o.checkpoint_interval = t.number("checkpoint_interval", o.checkpoint_interval);
     o.progress_interval = t.number("progress_interval", o.progress_interval);
+    o.body_contacts = t.boolean("body_contacts", o.body_contacts);
     t.require(o.snapshot_interval >= 0, "snapshot_interval", "must be >= 0 (s)");
     t.require(o.timeseries_interval >= 0, "timeseries_interval", "must be >= 0 (s)");
     t.require(o.checkpoint_interval >= 0, "checkpoint_interval", "must be >= 0 (s)");

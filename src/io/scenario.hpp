@@ -59,6 +59,7 @@ struct OutputSpec {
   double timeseries_interval = 0;  // s; 0 = 1000 rows over the run
   double checkpoint_interval = 0;  // s of simulated time; 0 = 10 checkpoints over the run
   double progress_interval = 2.0;  // s of wall time between progress lines on a terminal
+  bool body_contacts = false;      // every grain-body contact at each snapshot, in /contacts
 };
 
 struct ProbeSpec {

@@ -106,7 +106,7 @@ PassStats pair_pass(Particles& p, NeighbourList& list, const PassContext& ctx,
 template <TangentialModel TM, RollingModel RM, TwistingModel WM>
 REGOLITH_FLATTEN PassStats wall_rows(Particles& p, const Wall& wall, WallContactList& list,
                                      const PassContext& ctx, std::size_t k0, std::size_t k1,
-                                     Vec3& fw, Vec3& tw) {
+                                     Vec3& fw, Vec3& tw, std::vector<ContactRecord>* rec) {
   PassStats st;
   const PairParams* wall_row = ctx.pair_table + wall.material;  // column of the wall material
   for (std::size_t k = k0; k < k1; ++k) {
@@ -136,6 +136,7 @@ REGOLITH_FLATTEN PassStats wall_rows(Particles& p, const Wall& wall, WallContact
     p.torque[i] += li * c.normal.cross(res.force) + res.couple;
     fw -= res.force;
     tw += (contact_point - wall.origin).cross(-res.force) - res.couple;
+    if (rec) rec->push_back({0, i, contact_point, c.normal, -res.force, c.overlap});
     ++st.contacts;
     st.max_overlap_ratio = std::max(st.max_overlap_ratio, c.overlap / ri);
   }
@@ -154,8 +155,9 @@ PassStats wall_pass(Particles& p, const Wall& wall, WallContactList& list, const
   {
     const int t = omp_get_thread_num();
     Vec3 fw = Vec3::Zero(), tw = Vec3::Zero();
-    const PassStats st =
-        wall_rows<TM, RM, WM>(p, wall, list, ctx, k_count * t / nt, k_count * (t + 1) / nt, fw, tw);
+    std::vector<ContactRecord>* rec = ctx.records ? &ctx.records[t] : nullptr;
+    const PassStats st = wall_rows<TM, RM, WM>(p, wall, list, ctx, k_count * t / nt,
+                                               k_count * (t + 1) / nt, fw, tw, rec);
     f_part[t] = fw;
     t_part[t] = tw;
     contacts += st.contacts;
@@ -173,7 +175,7 @@ PassStats wall_pass(Particles& p, const Wall& wall, WallContactList& list, const
 template <TangentialModel TM, RollingModel RM, TwistingModel WM>
 REGOLITH_FLATTEN PassStats mesh_rows(Particles& p, const Wall& wall, MeshContactList& list,
                                      const PassContext& ctx, std::size_t k0, std::size_t k1,
-                                     Vec3& fw, Vec3& tw) {
+                                     Vec3& fw, Vec3& tw, std::vector<ContactRecord>* rec) {
   PassStats st;
   const PairParams* wall_row = ctx.pair_table + wall.material;
   const MeshGeometry& g = *wall.mesh;
@@ -223,6 +225,7 @@ REGOLITH_FLATTEN PassStats mesh_rows(Particles& p, const Wall& wall, MeshContact
       p.torque[i] += li * c.normal.cross(res.force) + res.couple;
       fw -= res.force;
       tw += (contact_point - wall.origin).cross(-res.force) - res.couple;
+      if (rec) rec->push_back({0, i, contact_point, c.normal, -res.force, c.overlap});
       ++st.contacts;
       st.max_overlap_ratio = std::max(st.max_overlap_ratio, c.overlap / ri);
     }
@@ -243,8 +246,9 @@ PassStats mesh_pass(Particles& p, const Wall& wall, MeshContactList& list, const
   {
     const int t = omp_get_thread_num();
     Vec3 fw = Vec3::Zero(), tw = Vec3::Zero();
-    const PassStats st =
-        mesh_rows<TM, RM, WM>(p, wall, list, ctx, k_count * t / nt, k_count * (t + 1) / nt, fw, tw);
+    std::vector<ContactRecord>* rec = ctx.records ? &ctx.records[t] : nullptr;
+    const PassStats st = mesh_rows<TM, RM, WM>(p, wall, list, ctx, k_count * t / nt,
+                                               k_count * (t + 1) / nt, fw, tw, rec);
     f_part[t] = fw;
     t_part[t] = tw;
     contacts += st.contacts;

@@ -18,12 +18,23 @@ struct PassStats {
   double max_overlap_ratio = 0;
 };
 
+// One grain-wall contact as recorded for output (on request: `output.body_contacts`).
+struct ContactRecord {
+  std::uint32_t wall = 0;   // index of the wall (set by the caller)
+  std::uint32_t grain = 0;  // grain slot
+  Vec3 point;               // m, contact point
+  Vec3 normal;              // unit, from the grain towards the wall
+  Vec3 force;               // N, on the wall (minus the force on the grain)
+  double overlap = 0;       // m
+};
+
 // Shared inputs of a pass.
 struct PassContext {
   const PairParams* pair_table;  // [a * n_materials + b]
   std::size_t n_materials;
   double dt;  // s
   int threads;
+  std::vector<ContactRecord>* records = nullptr;  // per thread, or null: wall passes record there
 };
 
 // Grain-grain contacts over the neighbour list. Adds forces and torques to `grains` (thread 0)

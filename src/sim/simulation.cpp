@@ -214,6 +214,8 @@ void Simulation::compute_forces() {
     diag_.max_overlap_ratio = ps.max_overlap_ratio;
   }
   diag_.wall_contacts = 0;
+  contact_records_.clear();
+  if (record_contacts_) thread_records_.assign(nt, {});
   // Analytic walls, then meshes (timed apart: the mesh share is what the mesh benchmark reports).
   for (const bool meshes : {false, true}) {
     ScopedStage s(profile_, meshes ? Stage::kMeshContacts : Stage::kWallContacts);
@@ -223,10 +225,19 @@ void Simulation::compute_forces() {
       if ((walls[w].shape == WallShape::kMesh) != meshes) continue;
       diag_.wall_force[w].setZero();
       diag_.wall_torque[w].setZero();
-      const PassStats ws = meshes ? mesh_pass(grains, walls[w], mesh_lists_[w], ctx,
+      const bool record = record_contacts_ && walls[w].body >= 0;
+      PassContext wctx = ctx;
+      wctx.records = record ? thread_records_.data() : nullptr;
+      const PassStats ws = meshes ? mesh_pass(grains, walls[w], mesh_lists_[w], wctx,
                                               diag_.wall_force[w], diag_.wall_torque[w])
-                                  : pass(grains, walls[w], wall_lists_[w], ctx, diag_.wall_force[w],
-                                         diag_.wall_torque[w]);
+                                  : pass(grains, walls[w], wall_lists_[w], wctx,
+                                         diag_.wall_force[w], diag_.wall_torque[w]);
+      if (record)
+        for (auto& part : thread_records_) {
+          for (ContactRecord& r : part) r.wall = std::uint32_t(w);
+          contact_records_.insert(contact_records_.end(), part.begin(), part.end());
+          part.clear();
+        }
       diag_.wall_contacts += ws.contacts;
       diag_.max_overlap_ratio = std::max(diag_.max_overlap_ratio, ws.max_overlap_ratio);
     }

@@ -14,6 +14,7 @@
 #include "granular/particles.hpp"
 #include "io/checkpoint.hpp"
 #include "rigid/rigid_bodies.hpp"
+#include "sim/force_passes.hpp"
 #include "walls/wall.hpp"
 #include "walls/wall_contacts.hpp"
 
@@ -63,6 +64,10 @@ class Simulation {
   // Force on each body at the last pass (N): contact + gravity + joints; and its torque (N m).
   const std::vector<Vec3>& body_force() const { return body_force_; }
   const std::vector<Vec3>& body_torque() const { return body_torque_; }
+  // Records every contact of a body's wall in the force passes from now on (off by default):
+  // contact_records() then holds those of the last pass, in wall order, then thread order.
+  void set_contact_recording(bool on) { record_contacts_ = on; }
+  const std::vector<ContactRecord>& contact_records() const { return contact_records_; }
   double time() const { return time_; }
   std::int64_t step_index() const { return step_index_; }
   const SimulationSettings& settings() const { return settings_; }
@@ -96,7 +101,11 @@ class Simulation {
   std::vector<Vec3> body_force_, body_torque_;
   std::vector<Vec3> body_com_ref_;  // body poses at the last list rebuild
   std::vector<Mat3> body_rot_ref_;
-  std::vector<double> body_reach_;  // m, from the centre of mass to the farthest wall point
+  std::vector<double> body_reach_;
+  bool record_contacts_ = false;
+  std::vector<ContactRecord> contact_records_;
+  std::vector<std::vector<ContactRecord>>
+      thread_records_;  // m, from the centre of mass to the farthest wall point
   double time_ = 0;
   double last_rebuild_time_ = 0;
   std::int64_t step_index_ = 0;

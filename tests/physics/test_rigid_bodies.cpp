@@ -174,6 +174,8 @@ TEST(RigidBodies, FreeBodyStruckByGrainsConservesMomentum) {
   sim.attach_bodies(
       std::make_unique<RigidBodies>(std::vector<BodySpec>{b}, std::vector<JointSpec>{}));
   sim.initialize();
+  sim.set_contact_recording(true);  // the per-contact record must add up to the body's force
+  double record_err = 0;
   Vec3 p0, l0;
   totals(sim, p0, l0);
   double p_scale = 0, l_scale = 0;
@@ -195,7 +197,12 @@ TEST(RigidBodies, FreeBodyStruckByGrainsConservesMomentum) {
     sum_err = std::max(sum_err, (sum + fb).norm());
     f_max = std::max(f_max, fb.norm());
     contact_steps += sim.diagnostics().wall_contacts;
+    Vec3 recorded = Vec3::Zero();
+    for (const ContactRecord& r : sim.contact_records()) recorded += r.force;
+    record_err = std::max(record_err, (recorded - fb).norm());
+    EXPECT_EQ(sim.contact_records().size(), std::size_t(sim.diagnostics().wall_contacts));
   }
+  EXPECT_LT(record_err, 1e-12 * f_max);
   std::printf(
       "free cube struck by 12 grains: %lld grain-cube contact-steps, max force %.3g N; "
       "|dP|/sum|p| = %.2e, |dL|/sum|r x p| = %.2e, |sum F_grains + F_body|/F_max = "
