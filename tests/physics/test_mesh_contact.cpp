@@ -110,6 +110,30 @@ double relative_difference(const std::vector<Vec3>& a, const std::vector<Vec3>& 
   return scale > 0 ? diff / scale : diff;
 }
 
+TEST(MeshContact, ShakenTessellatedPlateMatchesShakenPlane) {
+  // a mesh wall with a prescribed motion: the plate oscillates vertically (A = 0.05 mm, 60 Hz:
+  // peak acceleration 0.72 g) under a grain resting and rolling on it
+  Wall mesh = mesh_wall(load_mesh(geometry("plate_irregular.obj"), 0.1));
+  Wall plane = testing::floor_plane();
+  for (Wall* w : {&mesh, &plane}) {
+    w->motion.kind = MotionKind::kOscillation;
+    w->motion.amplitude = 5e-5;
+    w->motion.angular_frequency = 2 * kPi * 60;
+  }
+  const double r = 2e-3;
+  Particles p;
+  p.add(0, Vec3(-0.013, -0.009, r), Vec3(0.1, 0.05, 0), Vec3::Zero(), r, 2500, 0);
+  const Material mat = material(0.5, 0.5, 0.4, 0.1);
+  const Trace a = run(p, {plane}, mat, RollingModel::kSds, 2e-6, Vec3(0, 0, -9.81), 50000);
+  const Trace m = run(p, {mesh}, mat, RollingModel::kSds, 2e-6, Vec3(0, 0, -9.81), 50000);
+  const double df = relative_difference(a.force, m.force);
+  std::printf("shaken plate: %d contact steps, max contacts %d; rel. diff force %.2e\n",
+              m.contact_steps, m.max_contacts, df);
+  EXPECT_GT(m.contact_steps, 40000);
+  EXPECT_EQ(m.max_contacts, 1);
+  EXPECT_LT(df, 1e-9);
+}
+
 TEST(MeshContact, TessellatedPlateMatchesAnalyticPlane) {
   // 0.1 m plate scaled from geometry/plate_irregular.obj; its hub vertex (valence 10) is at
   // (-0.013, -0.009). A 2 mm grain falls onto it, settles, then slides and rolls across the hub

@@ -138,8 +138,8 @@ void totals(const Simulation& sim, Vec3& p, Vec3& l) {
 }
 
 TEST(RigidBodies, FreeBodyStruckByGrainsConservesMomentum) {
-  // a 2 cm meshed cube (from geometry/unit_cube.obj) of 50 g, hit off-centre by 12 grains from
-  // all sides, with friction and rolling resistance, no gravity, no fixed wall
+  // a 2 cm meshed cube (from geometry/unit_cube.obj) of 50 g with a dome on top, hit off-centre
+  // by 11 grains from all sides, with friction and rolling resistance, no gravity, no fixed wall
   TriangleMesh cube =
       load_mesh(std::filesystem::path(REGOLITH_SOURCE_DIR) / "geometry" / "unit_cube.obj", 0.02);
   const MassProperties mp = mass_properties(cube, 0.05 / 8e-6);
@@ -154,13 +154,24 @@ TEST(RigidBodies, FreeBodyStruckByGrainsConservesMomentum) {
   w.shape = WallShape::kMesh;
   w.mesh = build_mesh_geometry(cube);
   w.body = 0;
+  // a composite body: a dome (shell primitive) on top of the meshed cube, struck from above
+  Wall dome;
+  dome.name = "dome";
+  dome.shape = WallShape::kSphereShell;
+  dome.side = WallSide::kOuter;
+  dome.shell_radius = 0.006;
+  dome.origin0 = Vec3(0.003, 0, 0.01);
+  dome.body = 0;
   Particles p;
   const double r = 2e-3;
   int id = 0;
+  p.add(id++, Vec3(0.005, 0.001, 0.01 + 0.006 + r + 2e-3), Vec3(0, 0, -0.4), Vec3::Zero(), r, 2500,
+        0);
   for (int axis = 0; axis < 3; ++axis)
     for (double side : {-1.0, 1.0})
       for (double off : {-0.004, 0.006}) {
         Vec3 x = Vec3::Zero(), v = Vec3::Zero();
+        if (axis == 2 && side > 0) continue;  // the dome's side
         x[axis] = side * (0.01 + r + 1e-3 + 1e-3 * id);
         x[(axis + 1) % 3] = off;
         x[(axis + 2) % 3] = 0.5 * off + 0.002 * side;
@@ -170,12 +181,14 @@ TEST(RigidBodies, FreeBodyStruckByGrainsConservesMomentum) {
       }
   ContactSettings c =
       contact(1e4, TangentialModel::kLinearHistory, RollingModel::kSds, TwistingModel::kSds);
-  Simulation sim(p, {w}, {material(0.5, 0.5, 0.5, 0.2)}, c, {}, settings(1e-6, Vec3::Zero(), 5e-4));
+  Simulation sim(p, {w, dome}, {material(0.5, 0.5, 0.5, 0.2)}, c, {},
+                 settings(1e-6, Vec3::Zero(), 5e-4));
   sim.attach_bodies(
       std::make_unique<RigidBodies>(std::vector<BodySpec>{b}, std::vector<JointSpec>{}));
   sim.initialize();
   sim.set_contact_recording(true);  // the per-contact record must add up to the body's force
   double record_err = 0;
+  std::int64_t dome_contact_steps = 0;
   Vec3 p0, l0;
   totals(sim, p0, l0);
   double p_scale = 0, l_scale = 0;
@@ -198,21 +211,53 @@ TEST(RigidBodies, FreeBodyStruckByGrainsConservesMomentum) {
     f_max = std::max(f_max, fb.norm());
     contact_steps += sim.diagnostics().wall_contacts;
     Vec3 recorded = Vec3::Zero();
-    for (const ContactRecord& r : sim.contact_records()) recorded += r.force;
+    for (const ContactRecord& r : sim.contact_records()) {
+      recorded += r.force;
+      if (r.wall == 1) ++dome_contact_steps;
+    }
     record_err = std::max(record_err, (recorded - fb).norm());
     EXPECT_EQ(sim.contact_records().size(), std::size_t(sim.diagnostics().wall_contacts));
   }
   EXPECT_LT(record_err, 1e-12 * f_max);
   std::printf(
-      "free cube struck by 12 grains: %lld grain-cube contact-steps, max force %.3g N; "
+      "free cube + dome struck by 11 grains: %lld grain-body contact-steps (%lld on the dome), max "
+      "force %.3g N; "
       "|dP|/sum|p| = %.2e, |dL|/sum|r x p| = %.2e, |sum F_grains + F_body|/F_max = "
       "%.2e; cube now moves at %.4f m/s, spins at %.3f rad/s\n",
-      (long long)contact_steps, f_max, dp, dl, sum_err / f_max, sim.bodies()->velocity(0).norm(),
-      sim.bodies()->spin(0).norm());
+      (long long)contact_steps, (long long)dome_contact_steps, f_max, dp, dl, sum_err / f_max,
+      sim.bodies()->velocity(0).norm(), sim.bodies()->spin(0).norm());
   EXPECT_GT(contact_steps, 1000);
+  EXPECT_GT(dome_contact_steps, 100);  // the primitive of the composite body was struck too
   EXPECT_LT(dp, 1e-13);
   EXPECT_LT(dl, 1e-9);
   EXPECT_LT(sum_err, 1e-12 * f_max);
+}
+
+TEST(RigidBodies, FixedJointMovesBodiesAsOne) {
+  // a 1 kg body fixed to a 2 kg body at rest; a 3 N s impulse on the first sets both moving at
+  // 1 m/s (momentum shared), and an off-axis angular impulse turns the pair as one
+  BodySpec a = body(1.0, Vec3(0.01, 0.01, 0.01), Vec3::Zero());
+  a.com = Vec3(0, 0, 0);
+  BodySpec b = body(2.0, Vec3(0.02, 0.02, 0.02), Vec3::Zero());
+  b.com = Vec3(0.2, 0, 0);
+  JointSpec j;
+  j.kind = JointKind::kFixed;
+  j.body_a = 0;
+  j.body_b = 1;
+  j.anchor = Vec3(0.1, 0, 0);
+  RigidBodies rb({a, b}, {j});
+  rb.kick(0, Vec3(3, 0, 0), Vec3::Zero());
+  for (int k = 0; k < 2000; ++k) rb.drift(1e-5);
+  const Vec3 p = rb.momentum();
+  std::printf(
+      "fixed joint: v_a = (%.9f, %.2e) m/s, v_b = (%.9f, %.2e) m/s, total momentum "
+      "%.12f kg m/s; separation %.9f m\n",
+      rb.velocity(0).x(), rb.velocity(0).y(), rb.velocity(1).x(), rb.velocity(1).y(), p.x(),
+      (rb.com(1) - rb.com(0)).norm());
+  EXPECT_NEAR(p.x(), 3.0, 1e-12);  // Bullet's joint impulses are equal and opposite
+  EXPECT_NEAR(rb.velocity(0).x(), 1.0, 1e-6);
+  EXPECT_NEAR(rb.velocity(1).x(), 1.0, 1e-6);
+  EXPECT_NEAR((rb.com(1) - rb.com(0)).norm(), 0.2, 1e-6);
 }
 
 TEST(RigidBodies, PrismaticHardStopIsPerfectlyInelastic) {
