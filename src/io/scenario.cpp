@@ -219,11 +219,24 @@ Wall read_wall(TableReader t, const Scenario& s, std::size_t index,
                        "source tree)");
     const double scale = t.number("scale", 1.0);
     t.require(scale > 0, "scale", "must be > 0 (metres per file unit)");
+    const std::string side = t.string("side", "auto");
+    t.require(side == "auto" || side == "outer" || side == "inner" || side == "both", "side",
+              "must be \"auto\", \"outer\", \"inner\" or \"both\"");
+    TriangleMesh loaded;
     try {
-      w.mesh = build_mesh_geometry(load_mesh(path, scale));
+      loaded = load_mesh(path, scale);
     } catch (const InputError& e) {
       throw InputError(t.file(), t.full("file"), "\"" + name + "\"", e.what());
     }
+    const bool closed = is_closed(loaded);
+    t.require(closed || side == "auto" || side == "both", "side",
+              "only a closed mesh has an inside and an outside; this one has " +
+                  std::to_string(boundary_edge_count(loaded)) + " boundary edges");
+    if (closed) orient_outward(loaded);  // an inward-wound file: outside is outside
+    w.mesh = build_mesh_geometry(std::move(loaded), side == "outer"   ? 1
+                                                    : side == "inner" ? -1
+                                                    : side == "both"  ? 0
+                                                                      : 2);
     // the file's coordinates are in the wall frame: rotated, then moved to `position`
     w.origin0 = t.vec3("position", Vec3::Zero());
     w.frame0 = read_rotation(t);
@@ -233,6 +246,8 @@ Wall read_wall(TableReader t, const Scenario& s, std::size_t index,
               "\"shell\", \"mesh\"");
   }
   if (t.has("body")) {
+    t.require(w.shape != WallShape::kPlane, "body",
+              "an infinite plane cannot belong to a body; use a rectangle or a disk");
     const std::string b = t.string("body");
     int found = -1;
     for (std::size_t k = 0; k < s.body_names.size(); ++k)

@@ -17,7 +17,7 @@ struct MeshBvh {
   fcl::BVHModel<fcl::OBBRSSd> model;
 };
 
-std::shared_ptr<const MeshGeometry> build_mesh_geometry(TriangleMesh mesh) {
+std::shared_ptr<const MeshGeometry> build_mesh_geometry(TriangleMesh mesh, int grain_side) {
   auto g = std::make_shared<MeshGeometry>();
   const std::size_t nt = mesh.triangles.size(), nv = mesh.vertices.size();
   const auto& v = mesh.vertices;
@@ -55,6 +55,7 @@ std::shared_ptr<const MeshGeometry> build_mesh_geometry(TriangleMesh mesh) {
     }
   }
   g->closed = closed;
+  g->grain_side = grain_side == 2 ? (closed ? 1 : 0) : grain_side;
   g->vertex_start.assign(nv + 1, 0);
   for (const auto& tri : mesh.triangles)
     for (std::uint32_t i : tri) ++g->vertex_start[i + 1];
@@ -188,7 +189,8 @@ int mesh_contacts(const MeshGeometry& g, const Vec3& x, double r, const std::uin
       const Vec3& nf = g.normal[cand[c]];
       const double s = (x - v[tri[0]]).dot(nf);
       q.point = x - s * nf;
-      q.distance = (g.closed && s < 0) ? std::numeric_limits<double>::infinity() : std::abs(s);
+      // a one-sided mesh is touched from the grains' side only
+      q.distance = (g.grain_side * s < 0) ? std::numeric_limits<double>::infinity() : std::abs(s);
     } else {
       q.distance = (q.point - x).norm();
     }

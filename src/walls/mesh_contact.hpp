@@ -31,7 +31,10 @@ struct MeshGeometry {
                                                        // -1 on a boundary
   std::vector<std::array<EdgeClass, 3>> edge_class;    // (n_t)
   std::vector<std::uint32_t> vertex_start, vertex_triangles;  // CSR: triangles around a vertex
-  bool closed = false;         // a closed mesh is a solid: grains touch faces from outside only
+  bool closed = false;                                        // every edge shared by two triangles
+  // Which side of the faces grains live on: +1 outside only (the default for a closed mesh, a
+  // solid), -1 inside only (a closed container), 0 both (the default for an open mesh, a plate).
+  int grain_side = 0;
   Vec3 centre = Vec3::Zero();  // of the bounding sphere, wall frame
   double radius = 0;           // m, bounding sphere
   std::shared_ptr<const MeshBvh> bvh;
@@ -40,7 +43,8 @@ struct MeshGeometry {
 // Builds connectivity, edge classes and the hierarchy. A flat edge is one whose two triangles'
 // normals agree to 1e-9 rad; otherwise the neighbour's far vertex below (above) this triangle's
 // plane makes it convex (concave).
-std::shared_ptr<const MeshGeometry> build_mesh_geometry(TriangleMesh mesh);
+// grain_side: +1, -1, 0 as MeshGeometry::grain_side, or 2 for the default (+1 if closed, else 0).
+std::shared_ptr<const MeshGeometry> build_mesh_geometry(TriangleMesh mesh, int grain_side = 2);
 
 // Triangles within `reach` of the point x (wall frame), by FCL sphere-triangle tests through the
 // hierarchy; appended to `out` in ascending order. Safe to call from several threads.

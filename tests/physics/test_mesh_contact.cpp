@@ -248,6 +248,30 @@ TEST(MeshContact, ConcaveCornerGivesOneContactPerFace) {
   EXPECT_LT(df, 1e-9);
 }
 
+TEST(MeshContact, ClosedMeshAsContainerHoldsGrainsInside) {
+  // a closed 4 cm box (4 x 4 grid per face) with grains inside (side = inner): a grain bouncing
+  // on its floor, sliding off a vertex of the grid, = the analytic floor plane at z = -2 cm
+  Wall box;
+  box.name = "box";
+  box.shape = WallShape::kMesh;
+  box.mesh = build_mesh_geometry(grid_cube(0.04, 4), -1);
+  Wall floor = testing::floor_plane(-0.02);
+  const double r = 2e-3;
+  Particles p;
+  p.add(0, Vec3(-0.005, 0.0, -0.02 + r + 1e-3), Vec3(0.1, 0.0, -0.1), Vec3::Zero(), r, 2500, 0);
+  const Material mat = material(0.5, 0.5, 0.4);
+  const Trace a = run(p, {floor}, mat, RollingModel::kNone, 2e-6, Vec3(0, 0, -9.81), 60000);
+  const Trace m = run(p, {box}, mat, RollingModel::kNone, 2e-6, Vec3(0, 0, -9.81), 60000);
+  const double df = relative_difference(a.force, m.force);
+  std::printf(
+      "grain inside a closed box: %d contact steps, max contacts %d; rel. diff force "
+      "%.2e\n",
+      m.contact_steps, m.max_contacts, df);
+  EXPECT_GT(m.contact_steps, 20000);  // it bounces, then rolls across the grid's lines
+  EXPECT_EQ(m.max_contacts, 1);
+  EXPECT_LT(df, 1e-9);
+}
+
 TEST(MeshContact, EdgesAreClassified) {
   const auto g = build_mesh_geometry(grid_cube(1.0, 2));
   int flat = 0, convex = 0, other = 0;
