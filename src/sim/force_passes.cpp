@@ -102,7 +102,38 @@ PassStats pair_pass(Particles& p, NeighbourList& list, const PassContext& ctx,
   return {contacts, max_ratio};
 }
 
-// Candidates [k0, k1) of one wall's list; `flatten` as in pair_rows.
+// One grain-wall contact of grain i with overlap and normal (from the grain to the wall, world
+// frame) already known: the kernel, the forces on the grain, the wall's sums, the record.
+template <TangentialModel TM, RollingModel RM, TwistingModel WM>
+inline void grain_wall_contact(Particles& p, const Wall& wall, const PairParams* wall_row,
+                               const PassContext& ctx, std::uint32_t i, double overlap,
+                               const Vec3& normal, ContactHistory& h, Vec3& fw, Vec3& tw,
+                               std::vector<ContactRecord>* rec, PassStats& st) {
+  const double ri = p.radius[i];
+  ContactKinematics c;
+  c.overlap = overlap;
+  c.normal = normal;
+  const double li = ri - 0.5 * c.overlap;
+  c.lever_i = li;
+  const Vec3 contact_point = p.position[i] + li * c.normal;
+  c.relative_velocity =
+      wall.velocity_at(contact_point) - p.velocity[i] - li * p.spin[i].cross(c.normal);
+  c.relative_spin = p.spin[i] - wall.angular_velocity;
+  c.reduced_mass = p.mass[i] / (1.0 + p.mass[i] * wall.inv_mass);  // m M / (m + M)
+  c.reduced_inertia = 1.0 / p.inv_inertia[i];
+  c.effective_radius = li;
+  const ContactResult res =
+      contact_kernel<TM, RM, WM>(wall_row[p.material[i] * ctx.n_materials], c, h, ctx.dt);
+  p.force[i] += res.force;
+  p.torque[i] += li * c.normal.cross(res.force) + res.couple;
+  fw -= res.force;
+  tw += (contact_point - wall.origin).cross(-res.force) - res.couple;
+  if (rec) rec->push_back({0, i, contact_point, c.normal, -res.force, c.overlap});
+  ++st.contacts;
+  st.max_overlap_ratio = std::max(st.max_overlap_ratio, c.overlap / ri);
+}
+
+// Candidates [k0, k1) of one analytic wall's list; `flatten` as in pair_rows.
 template <TangentialModel TM, RollingModel RM, TwistingModel WM>
 REGOLITH_FLATTEN PassStats wall_rows(Particles& p, const Wall& wall, WallContactList& list,
                                      const PassContext& ctx, std::size_t k0, std::size_t k1,
@@ -113,61 +144,14 @@ REGOLITH_FLATTEN PassStats wall_rows(Particles& p, const Wall& wall, WallContact
     const std::uint32_t i = list.grain[k];
     ContactHistory& h = list.history[k];
     const SurfacePoint sp = wall.closest(p.position[i]);
-    const double ri = p.radius[i];
-    if (sp.distance >= ri) {
+    if (sp.distance >= p.radius[i]) {
       h = ContactHistory{};
       continue;
     }
-    ContactKinematics c;
-    c.overlap = ri - sp.distance;
-    c.normal = sp.normal;
-    const double li = ri - 0.5 * c.overlap;
-    c.lever_i = li;
-    const Vec3 contact_point = p.position[i] + li * c.normal;
-    c.relative_velocity =
-        wall.velocity_at(contact_point) - p.velocity[i] - li * p.spin[i].cross(c.normal);
-    c.relative_spin = p.spin[i] - wall.angular_velocity;
-    c.reduced_mass = p.mass[i] / (1.0 + p.mass[i] * wall.inv_mass);  // m M / (m + M)
-    c.reduced_inertia = 1.0 / p.inv_inertia[i];
-    c.effective_radius = li;
-    const ContactResult res =
-        contact_kernel<TM, RM, WM>(wall_row[p.material[i] * ctx.n_materials], c, h, ctx.dt);
-    p.force[i] += res.force;
-    p.torque[i] += li * c.normal.cross(res.force) + res.couple;
-    fw -= res.force;
-    tw += (contact_point - wall.origin).cross(-res.force) - res.couple;
-    if (rec) rec->push_back({0, i, contact_point, c.normal, -res.force, c.overlap});
-    ++st.contacts;
-    st.max_overlap_ratio = std::max(st.max_overlap_ratio, c.overlap / ri);
+    grain_wall_contact<TM, RM, WM>(p, wall, wall_row, ctx, i, p.radius[i] - sp.distance, sp.normal,
+                                   h, fw, tw, rec, st);
   }
   return st;
-}
-
-template <TangentialModel TM, RollingModel RM, TwistingModel WM>
-PassStats wall_pass(Particles& p, const Wall& wall, WallContactList& list, const PassContext& ctx,
-                    Vec3& wall_force, Vec3& wall_torque) {
-  const std::size_t k_count = list.grain.size();
-  const int nt = std::max(1, ctx.threads);
-  Vec3 f_part[64], t_part[64];  // per thread, summed in a fixed order
-  std::int64_t contacts = 0;
-  double max_ratio = 0;
-#pragma omp parallel num_threads(nt) reduction(+ : contacts) reduction(max : max_ratio)
-  {
-    const int t = omp_get_thread_num();
-    Vec3 fw = Vec3::Zero(), tw = Vec3::Zero();
-    std::vector<ContactRecord>* rec = ctx.records ? &ctx.records[t] : nullptr;
-    const PassStats st = wall_rows<TM, RM, WM>(p, wall, list, ctx, k_count * t / nt,
-                                               k_count * (t + 1) / nt, fw, tw, rec);
-    f_part[t] = fw;
-    t_part[t] = tw;
-    contacts += st.contacts;
-    max_ratio = std::max(max_ratio, st.max_overlap_ratio);
-  }
-  for (int t = 0; t < nt; ++t) {  // fixed order: deterministic for a fixed thread count
-    wall_force += f_part[t];
-    wall_torque += t_part[t];
-  }
-  return {contacts, max_ratio};
 }
 
 // Candidates [k0, k1) of one mesh wall's list: the contacts of each grain with the mesh
@@ -206,37 +190,20 @@ REGOLITH_FLATTEN PassStats mesh_rows(Particles& p, const Wall& wall, MeshContact
         taken[best] = true;
         next[m].history = slots[best].history;
       }
-      ContactHistory& h = next[m].history;
-      ContactKinematics c;
-      c.overlap = ri - mc[m].distance;
-      c.normal = wall.frame * mc[m].normal;
-      const double li = ri - 0.5 * c.overlap;
-      c.lever_i = li;
-      const Vec3 contact_point = p.position[i] + li * c.normal;
-      c.relative_velocity =
-          wall.velocity_at(contact_point) - p.velocity[i] - li * p.spin[i].cross(c.normal);
-      c.relative_spin = p.spin[i] - wall.angular_velocity;
-      c.reduced_mass = p.mass[i] / (1.0 + p.mass[i] * wall.inv_mass);
-      c.reduced_inertia = 1.0 / p.inv_inertia[i];
-      c.effective_radius = li;
-      const ContactResult res =
-          contact_kernel<TM, RM, WM>(wall_row[p.material[i] * ctx.n_materials], c, h, ctx.dt);
-      p.force[i] += res.force;
-      p.torque[i] += li * c.normal.cross(res.force) + res.couple;
-      fw -= res.force;
-      tw += (contact_point - wall.origin).cross(-res.force) - res.couple;
-      if (rec) rec->push_back({0, i, contact_point, c.normal, -res.force, c.overlap});
-      ++st.contacts;
-      st.max_overlap_ratio = std::max(st.max_overlap_ratio, c.overlap / ri);
+      grain_wall_contact<TM, RM, WM>(p, wall, wall_row, ctx, i, ri - mc[m].distance,
+                                     wall.frame * mc[m].normal, next[m].history, fw, tw, rec, st);
     }
     slots = next;
   }
   return st;
 }
 
-template <TangentialModel TM, RollingModel RM, TwistingModel WM>
-PassStats mesh_pass(Particles& p, const Wall& wall, MeshContactList& list, const PassContext& ctx,
-                    Vec3& wall_force, Vec3& wall_torque) {
+// A wall's candidate list split evenly over the threads; each thread sums the wall's force and
+// torque apart, and the parts are added in thread order (deterministic for a thread count).
+// A grain appears once per list, so the threads write disjoint grains.
+template <class List, class Rows>
+PassStats split_wall_list(Particles& p, const Wall& wall, List& list, const PassContext& ctx,
+                          Vec3& wall_force, Vec3& wall_torque, Rows rows) {
   const std::size_t k_count = list.grain.size();
   const int nt = std::max(1, ctx.threads);
   Vec3 f_part[64], t_part[64];
@@ -247,8 +214,8 @@ PassStats mesh_pass(Particles& p, const Wall& wall, MeshContactList& list, const
     const int t = omp_get_thread_num();
     Vec3 fw = Vec3::Zero(), tw = Vec3::Zero();
     std::vector<ContactRecord>* rec = ctx.records ? &ctx.records[t] : nullptr;
-    const PassStats st = mesh_rows<TM, RM, WM>(p, wall, list, ctx, k_count * t / nt,
-                                               k_count * (t + 1) / nt, fw, tw, rec);
+    const PassStats st =
+        rows(p, wall, list, ctx, k_count * t / nt, k_count * (t + 1) / nt, fw, tw, rec);
     f_part[t] = fw;
     t_part[t] = tw;
     contacts += st.contacts;
@@ -259,6 +226,18 @@ PassStats mesh_pass(Particles& p, const Wall& wall, MeshContactList& list, const
     wall_torque += t_part[t];
   }
   return {contacts, max_ratio};
+}
+
+template <TangentialModel TM, RollingModel RM, TwistingModel WM>
+PassStats wall_pass(Particles& p, const Wall& wall, WallContactList& list, const PassContext& ctx,
+                    Vec3& wall_force, Vec3& wall_torque) {
+  return split_wall_list(p, wall, list, ctx, wall_force, wall_torque, wall_rows<TM, RM, WM>);
+}
+
+template <TangentialModel TM, RollingModel RM, TwistingModel WM>
+PassStats mesh_pass(Particles& p, const Wall& wall, MeshContactList& list, const PassContext& ctx,
+                    Vec3& wall_force, Vec3& wall_torque) {
+  return split_wall_list(p, wall, list, ctx, wall_force, wall_torque, mesh_rows<TM, RM, WM>);
 }
 
 // The dispatch table: [tangential][rolling][twisting], written out as a literal.

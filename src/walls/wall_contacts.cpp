@@ -2,7 +2,26 @@
 
 #include <omp.h>
 
+#include <vector>
+
 namespace regolith {
+
+namespace {
+
+// Sizes `to` for the grains `to_grain` and copies the entries of grains also in `from_grain`
+// (both ascending): a rebuilt list keeps the history of the contacts that persist.
+template <class T>
+void carry_by_grain(const std::vector<std::uint32_t>& from_grain, const std::vector<T>& from,
+                    const std::vector<std::uint32_t>& to_grain, std::vector<T>& to) {
+  to.assign(to_grain.size(), T{});
+  std::size_t a = 0;
+  for (std::size_t b = 0; b < to_grain.size() && a < from_grain.size(); ++b) {
+    while (a < from_grain.size() && from_grain[a] < to_grain[b]) ++a;
+    if (a < from_grain.size() && from_grain[a] == to_grain[b]) to[b] = from[a];
+  }
+}
+
+}  // namespace
 
 void rebuild_wall_lists(const Particles& p, const std::vector<Wall>& walls, double skin,
                         std::vector<WallContactList>& lists, int threads) {
@@ -26,13 +45,7 @@ void rebuild_wall_lists(const Particles& p, const std::vector<Wall>& walls, doub
     }
     WallContactList fresh;
     for (auto& v : part) fresh.grain.insert(fresh.grain.end(), v.begin(), v.end());
-    fresh.history.resize(fresh.grain.size());
-    const WallContactList& old = lists[w];
-    std::size_t a = 0;
-    for (std::size_t b = 0; b < fresh.grain.size() && a < old.grain.size(); ++b) {
-      while (a < old.grain.size() && old.grain[a] < fresh.grain[b]) ++a;
-      if (a < old.grain.size() && old.grain[a] == fresh.grain[b]) fresh.history[b] = old.history[a];
-    }
+    carry_by_grain(lists[w].grain, lists[w].history, fresh.grain, fresh.history);
     lists[w] = std::move(fresh);
   }
 }
@@ -74,13 +87,7 @@ void rebuild_mesh_lists(const Particles& p, const std::vector<Wall>& walls, doub
       fresh.cand.insert(fresh.cand.end(), q.cand.begin(), q.cand.end());
       for (std::uint32_t c : q.count) fresh.cand_start.push_back(fresh.cand_start.back() + c);
     }
-    fresh.slots.resize(fresh.grain.size());
-    const MeshContactList& old = lists[w];
-    std::size_t a = 0;
-    for (std::size_t b = 0; b < fresh.grain.size() && a < old.grain.size(); ++b) {
-      while (a < old.grain.size() && old.grain[a] < fresh.grain[b]) ++a;
-      if (a < old.grain.size() && old.grain[a] == fresh.grain[b]) fresh.slots[b] = old.slots[a];
-    }
+    carry_by_grain(lists[w].grain, lists[w].slots, fresh.grain, fresh.slots);
     lists[w] = std::move(fresh);
   }
 }
