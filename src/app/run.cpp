@@ -63,8 +63,8 @@ PenetrationProbe make_probe(const ProbeSpec& spec, const Scenario& s, const Setu
       if (s.bodies[b].name == spec.body) probe.body = int(b);
     x = sim.bodies()->com(probe.body);
     column = 0;
-    for (const Wall& w : sim.walls)
-      if (w.body == probe.body) column = std::max(column, w.extent());
+    for (const Wall& w : sim.walls)  // the body's horizontal reach, bounded
+      if (w.body == probe.body) column = std::max(column, (w.origin - x).norm() + w.extent());
   } else {
     std::size_t k = 0;
     while (s.grains[k].name != spec.grain) ++k;
@@ -287,14 +287,14 @@ int command_run(const RunOptions& o) {
   const bool record_contacts = !contact_bodies(s).empty();
   // record the contacts only in the force pass of a step that ends on a snapshot
   auto arm_recording = [&](std::int64_t next) {
-    if (record_contacts) sim.set_contact_recording(next % snap_every == 0);
+    if (record_contacts) sim.set_contact_recording(next % snap_every == 0 || next == total_steps);
   };
   auto emit = [&](std::int64_t k) {
     ScopedStage st(sim.profile(), Stage::kOutput);
     if (k % row_every == 0) out.append_row(sim.time(), k, row_for(sim, probes));
     if (k % snap_every == 0) {
       out.write_snapshot(sim.time(), k, sim.grains, mesh_vertices(sim));
-      if (record_contacts) out.write_contacts(sim.time(), k, body_contacts(sim));
+      if (record_contacts && k > 0) out.write_contacts(sim.time(), k, body_contacts(sim));
     }
     if (k % ckpt_every == 0 && k > 0) write_checkpoint(ckpt_path, sim.checkpoint(s.resolved_toml));
   };
@@ -318,8 +318,10 @@ int command_run(const RunOptions& o) {
     return 3;
   }
   line.finish();
-  if (sim.step_index() % snap_every != 0)
+  if (sim.step_index() % snap_every != 0) {
     out.write_snapshot(sim.time(), sim.step_index(), sim.grains, mesh_vertices(sim));
+    if (record_contacts) out.write_contacts(sim.time(), sim.step_index(), body_contacts(sim));
+  }
   if (sim.step_index() % row_every != 0)
     out.append_row(sim.time(), sim.step_index(), row_for(sim, probes));
   write_checkpoint(ckpt_path, sim.checkpoint(s.resolved_toml));

@@ -354,11 +354,16 @@ Scenario load_scenario(const std::filesystem::path& path,
       if (const toml::node* n = root.get(k)) inputs.insert(k, *n);
     // walls, less those of dynamic bodies (they arrive after settling)
     std::set<std::string> dynamic;
+    toml::array kinematic;  // their motion places their walls while the bed settles
     if (const toml::array* bodies = root["bodies"].as_array())
       for (const toml::node& b : *bodies)
-        if (const toml::table* t = b.as_table())
+        if (const toml::table* t = b.as_table()) {
           if ((*t)["kind"].value_or(std::string("dynamic")) == "dynamic")
             dynamic.insert((*t)["name"].value_or(std::string()));
+          else
+            kinematic.push_back(b);
+        }
+    if (!kinematic.empty()) inputs.insert("kinematic_bodies", kinematic);
     if (const toml::array* walls = root["walls"].as_array()) {
       toml::array kept;
       for (const toml::node& w : *walls) {
@@ -576,7 +581,8 @@ Scenario load_scenario(const std::filesystem::path& path,
             file, pending[k].prefix + ".name", pending[k].spec.name,
             "no wall belongs to this body (give walls body = \"" + pending[k].spec.name + "\")");
       if (pending[k].kinematic || pending[k].density == 0) continue;
-      // mass properties of the union of the body's closed meshes, placed as at t = 0
+      // mass properties of the body's closed meshes together, placed as at t = 0 (the meshes'
+      // volumes add: meshes that overlap count the shared volume twice)
       TriangleMesh all;
       for (const Wall& w : s.walls) {
         if (w.body != dynamic_index[k]) continue;
@@ -605,6 +611,19 @@ Scenario load_scenario(const std::filesystem::path& path,
     }
   }
 
+  // A mesh the bed settles against is part of the bed's inputs by its content, not its name.
+  for (const Wall& w : s.walls) {
+    if (w.shape != WallShape::kMesh || w.body >= 0) continue;
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the welded vertices and triangles
+    auto mix = [&](const void* data, std::size_t bytes) {
+      const unsigned char* b = static_cast<const unsigned char*>(data);
+      for (std::size_t k = 0; k < bytes; ++k) h = (h ^ b[k]) * 1099511628211ull;
+    };
+    mix(w.mesh->mesh.vertices.data(), w.mesh->mesh.vertices.size() * sizeof(Vec3));
+    mix(w.mesh->mesh.triangles.data(), w.mesh->mesh.triangles.size() * 3 * sizeof(std::uint32_t));
+    s.bed_inputs += "\nmesh " + w.name + " content " + std::to_string(h);
+  }
+
   for (TableReader j : top.tables("joints")) {
     JointSpec js;
     js.name = j.string("name", "joint" + std::to_string(s.joints.size()));
@@ -612,7 +631,7 @@ Scenario load_scenario(const std::filesystem::path& path,
     j.require(type == "fixed" || type == "prismatic", "type", "must be \"fixed\" or \"prismatic\"");
     js.kind = type == "fixed" ? JointKind::kFixed : JointKind::kPrismatic;
     auto body_ref = [&](const char* key, bool world_ok) {
-      const std::string name = j.string(key, world_ok ? "world" : "");
+      const std::string name = world_ok ? j.string(key, "world") : j.string(key);
       if (world_ok && name == "world") return -1;
       for (std::size_t k = 0; k < pending.size(); ++k)
         if (pending[k].spec.name == name) {
@@ -635,7 +654,9 @@ Scenario load_scenario(const std::filesystem::path& path,
       js.axis = unit(j, "axis", Vec3::UnitZ());
       js.lower = j.number("lower", js.lower);
       js.upper = j.number("upper", js.upper);
-      j.require(js.lower <= 0 && js.upper >= 0, "lower",
+      j.require(js.lower <= 0, "lower",
+                "the limits must bracket the initial extension 0: lower <= 0 <= upper (m)");
+      j.require(js.upper >= 0, "upper",
                 "the limits must bracket the initial extension 0: lower <= 0 <= upper (m)");
       if (j.has_table("force")) {
         TableReader f = j.table("force");

@@ -205,7 +205,8 @@ void RigidBodies::drift(double dt) {
   // Hard stops of prismatic joints (thesis Sec. 3.3.1.1): the bodies are put back at the limit,
   // moving their centre of mass not at all, and their velocities along the axis set to the
   // common velocity of a perfectly inelastic collision, Eq. 3.9, by equal and opposite impulses
-  // through the centres of mass: linear momentum is conserved exactly.
+  // through the centres of mass: linear momentum is conserved exactly, angular momentum when the
+  // centres of mass lie on the axis line (as the TAGSAM head and spacecraft of Sec. 3.3.1.1).
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     const JointSpec& js = joints_[j];
     if (js.kind != JointKind::kPrismatic) continue;
@@ -240,7 +241,7 @@ void RigidBodies::drift(double dt) {
   }
 }
 
-void RigidBodies::add_joint_forces(std::vector<Vec3>& force) const {
+void RigidBodies::add_joint_forces(std::vector<Vec3>& force, std::vector<Vec3>& torque) const {
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     const JointSpec& js = joints_[j];
     if (js.kind != JointKind::kPrismatic) continue;
@@ -249,9 +250,13 @@ void RigidBodies::add_joint_forces(std::vector<Vec3>& force) const {
     const JointPose p = joint_pose(*this, js, impl_->anchor_a[j], impl_->anchor_b[j],
                                    impl_->axis_a[j], impl_->principal0);
     const double s = p.axis.dot(p.pb - p.pa), rate = p.axis.dot(p.vb - p.va);
-    const double f = law.preload - law.stiffness * s - law.damping * rate;
-    force[js.body_b] += f * p.axis;
-    if (js.body_a >= 0) force[js.body_a] -= f * p.axis;
+    const Vec3 f = (law.preload - law.stiffness * s - law.damping * rate) * p.axis;
+    force[js.body_b] += f;
+    torque[js.body_b] += (p.pb - com(js.body_b)).cross(f);
+    if (js.body_a >= 0) {
+      force[js.body_a] -= f;
+      torque[js.body_a] -= (p.pa - com(js.body_a)).cross(f);
+    }
   }
 }
 

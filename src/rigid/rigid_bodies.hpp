@@ -26,7 +26,8 @@ struct BodySpec {
 
 // Force along a prismatic axis on body b (minus it on body a), as a function of the extension s
 // (m, from the joint's initial configuration) and its rate: F = preload - stiffness s
-// - damping ds/dt (N). The TAGSAM arm's constant-force spring is a preload (thesis Eq. 3.10).
+// - damping ds/dt (N), applied at the joint's anchor on each body (so the pair exerts no net
+// torque). The TAGSAM arm's constant-force spring is a preload (thesis Eq. 3.10).
 struct AxialForceLaw {
   double preload = 0;    // N
   double stiffness = 0;  // N/m
@@ -76,8 +77,9 @@ class RigidBodies {
   // Advances poses by dt with Bullet (free motion, gyroscopic term, joint constraints), then
   // resolves prismatic hard stops.
   void drift(double dt);
-  // Forces of the joints' axial force laws on each body (N), added to `force`.
-  void add_joint_forces(std::vector<Vec3>& force) const;
+  // Forces of the joints' axial force laws on each body (N), acting at the joint's anchor on
+  // each body, added to `force` and, as torque about the centre of mass (N m), to `torque`.
+  void add_joint_forces(std::vector<Vec3>& force, std::vector<Vec3>& torque) const;
   // Extension of a prismatic joint (m) and its rate (m/s).
   double extension(std::size_t j) const;
   double extension_rate(std::size_t j) const;

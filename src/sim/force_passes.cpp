@@ -83,14 +83,15 @@ PassStats pair_pass(Particles& p, NeighbourList& list, const PassContext& ctx,
 #pragma omp parallel num_threads(nt) reduction(+ : contacts) reduction(max : max_ratio)
   {
     const int t = omp_get_thread_num();
+    const int team = omp_get_num_threads();  // fewer than asked if the runtime says so
     Vec3* force = t == 0 ? p.force.data() : force_buffer[t].data();
     Vec3* torque = t == 0 ? p.torque.data() : torque_buffer[t].data();
     // split the rows so that each thread gets the same number of list entries (fixed for a
     // given list and thread count: deterministic)
     auto split = [&](int k) -> std::size_t {
       if (k == 0) return 0;
-      if (k == nt) return n;
-      const std::uint64_t target = std::uint64_t(list.row_start[n]) * k / nt;
+      if (k == team) return n;
+      const std::uint64_t target = std::uint64_t(list.row_start[n]) * k / team;
       return std::size_t(std::lower_bound(list.row_start.begin(), list.row_start.begin() + n,
                                           std::uint32_t(target)) -
                          list.row_start.begin());
@@ -207,15 +208,17 @@ PassStats split_wall_list(Particles& p, const Wall& wall, List& list, const Pass
   const std::size_t k_count = list.grain.size();
   const int nt = std::max(1, ctx.threads);
   Vec3 f_part[64], t_part[64];
+  for (int t = 0; t < nt; ++t) f_part[t] = t_part[t] = Vec3::Zero();
   std::int64_t contacts = 0;
   double max_ratio = 0;
 #pragma omp parallel num_threads(nt) reduction(+ : contacts) reduction(max : max_ratio)
   {
     const int t = omp_get_thread_num();
+    const std::size_t team = std::size_t(omp_get_num_threads());
     Vec3 fw = Vec3::Zero(), tw = Vec3::Zero();
     std::vector<ContactRecord>* rec = ctx.records ? &ctx.records[t] : nullptr;
     const PassStats st =
-        rows(p, wall, list, ctx, k_count * t / nt, k_count * (t + 1) / nt, fw, tw, rec);
+        rows(p, wall, list, ctx, k_count * t / team, k_count * (t + 1) / team, fw, tw, rec);
     f_part[t] = fw;
     t_part[t] = tw;
     contacts += st.contacts;

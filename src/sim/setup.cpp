@@ -99,10 +99,11 @@ void check_initial_overlaps(const Scenario& s, const Particles& p, const std::ve
         MeshContactPoint mc[kMaxMeshContacts];
         const int n = mesh_contacts(*w.mesh, local, p.radius[i], cand.data(), cand.size(), mc);
         for (int k = 0; k < n; ++k) overlap = std::max(overlap, p.radius[i] - mc[k].distance);
-        if (w.mesh->grain_side > 0 && mesh_contains(*w.mesh, local)) {
+        if (w.mesh->grain_side != 0 && mesh_contains(*w.mesh, local) != (w.mesh->grain_side < 0)) {
           std::ostringstream m;
-          m << "grain " << p.id[i] << " lies inside the closed mesh of wall '" << w.name
-            << "' at the start; move the mesh or the grains";
+          m << "grain " << p.id[i] << " lies " << (w.mesh->grain_side > 0 ? "inside" : "outside")
+            << " the closed mesh of wall '" << w.name << "' at the start (side = \""
+            << (w.mesh->grain_side > 0 ? "outer" : "inner") << "\"); move the mesh or the grains";
           throw InputError(s.path.string(), "grains", "", m.str());
         }
       } else {

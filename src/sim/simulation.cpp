@@ -263,7 +263,7 @@ void Simulation::compute_forces() {
                        (spec.gravity ? spec.mass * settings_.gravity : Vec3::Zero().eval());
       body_torque_[b] = diag_.body_torque[b];
     }
-    bodies_->add_joint_forces(body_force_);
+    bodies_->add_joint_forces(body_force_, body_torque_);
   }
 }
 
@@ -348,7 +348,17 @@ bool Simulation::restore_bodies_and_meshes(const CheckpointState& s) {
     const auto *grain = get("grain"), *start = get("cand_start"), *cand = get("cand"),
                *slots = get("slots");
     if (!grain || !start || !cand || !slots || start->size() != grain->size() + 1 ||
-        slots->size() != grain->size() * kMaxMeshContacts * 10) {
+        slots->size() != grain->size() * kMaxMeshContacts * 10 || start->front() != 0 ||
+        start->back() != double(cand->size())) {
+      ok = false;
+      continue;
+    }
+    // the indices must fit this run's grains and this mesh (an edited file under the same name)
+    const double n_tri = double(walls[w].mesh->mesh.triangles.size());
+    bool fits = std::is_sorted(start->begin(), start->end());
+    for (double g : *grain) fits = fits && g >= 0 && g < double(grains.size());
+    for (double c : *cand) fits = fits && c >= 0 && c < n_tri;
+    if (!fits) {
       ok = false;
       continue;
     }

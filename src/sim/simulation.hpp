@@ -101,11 +101,10 @@ class Simulation {
   std::vector<Vec3> body_force_, body_torque_;
   std::vector<Vec3> body_com_ref_;  // body poses at the last list rebuild
   std::vector<Mat3> body_rot_ref_;
-  std::vector<double> body_reach_;
+  std::vector<double> body_reach_;  // m, from the centre of mass to the farthest wall point
   bool record_contacts_ = false;
   std::vector<ContactRecord> contact_records_;
-  std::vector<std::vector<ContactRecord>>
-      thread_records_;  // m, from the centre of mass to the farthest wall point
+  std::vector<std::vector<ContactRecord>> thread_records_;  // per thread, during a pass
   double time_ = 0;
   double last_rebuild_time_ = 0;
   std::int64_t step_index_ = 0;

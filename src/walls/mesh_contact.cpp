@@ -181,6 +181,8 @@ int mesh_contacts(const MeshGeometry& g, const Vec3& x, double r, const std::uin
     res = heap.data();
   }
   const auto& v = g.mesh.vertices;
+  double crossed_s = std::numeric_limits<double>::infinity();  // nearest face seen from behind
+  std::size_t crossed = n;
   for (std::size_t c = 0; c < n; ++c) {
     const auto& tri = g.mesh.triangles[cand[c]];
     Closest q = closest_on_triangle(x, v[tri[0]], v[tri[1]], v[tri[2]]);
@@ -189,8 +191,13 @@ int mesh_contacts(const MeshGeometry& g, const Vec3& x, double r, const std::uin
       const Vec3& nf = g.normal[cand[c]];
       const double s = (x - v[tri[0]]).dot(nf);
       q.point = x - s * nf;
-      // a one-sided mesh is touched from the grains' side only
+      // a one-sided mesh is touched from the grains' side only; from behind, the result only
+      // serves as a crossing (below)
       q.distance = (g.grain_side * s < 0) ? std::numeric_limits<double>::infinity() : std::abs(s);
+      if (g.grain_side * s < 0 && std::abs(s) < std::abs(crossed_s)) {
+        crossed_s = s;
+        crossed = c;
+      }
     } else {
       q.distance = (q.point - x).norm();
     }
@@ -202,7 +209,8 @@ int mesh_contacts(const MeshGeometry& g, const Vec3& x, double r, const std::uin
     const std::uint32_t* it = std::lower_bound(cand, cand + n, t);
     return (it != cand + n && *it == t) ? &res[it - cand] : nullptr;
   };
-  const double tol = 1e-9 * r;  // m: points closer than this are one point
+  // m: points closer than this are one point; at least some rounding errors of the coordinates
+  const double tol = std::max(1e-9 * r, 1e-13 * (x.norm() + g.radius));
   auto same_point = [&](const Closest* q, const Vec3& p) {
     return !q || (q->point - p).squaredNorm() <= tol * tol;
   };
@@ -218,7 +226,6 @@ int mesh_contacts(const MeshGeometry& g, const Vec3& x, double r, const std::uin
     // point is no local minimum of the distance to the surface: behind a convex edge the
     // neighbour's face takes the contact; at a concave edge both faces do (two contacts).
     if (q.feature == Feature::kEdge) {
-      if (g.edge_class[t][q.index] == EdgeClass::kConcave) continue;
       const std::int32_t u = g.neighbour[t][q.index];
       if (u >= 0 && !same_point(result_of(std::uint32_t(u)), q.point)) continue;
     } else if (q.feature == Feature::kVertex) {
@@ -234,9 +241,10 @@ int mesh_contacts(const MeshGeometry& g, const Vec3& x, double r, const std::uin
     for (int k = 0; k < count; ++k)
       if ((out[k].point - q.point).squaredNorm() <= tol * tol) same = k;
     MeshContactPoint m{q.point, Vec3::Zero(), q.distance};
-    if (q.feature == Feature::kFace) {
+    if (q.feature == Feature::kFace || q.distance == 0) {  // (centre on an edge: its face's)
       const Vec3& nf = g.normal[t];
-      m.normal = (x - q.point).dot(nf) >= 0 ? Vec3(-nf) : nf;
+      const bool front = g.grain_side != 0 ? g.grain_side > 0 : (x - q.point).dot(nf) >= 0;
+      m.normal = front ? Vec3(-nf) : nf;
     } else {
       m.normal = (q.point - x) / q.distance;
     }
@@ -259,6 +267,14 @@ int mesh_contacts(const MeshGeometry& g, const Vec3& x, double r, const std::uin
         kept_feature[worst] = q.feature;
       }
     }
+  }
+  // A grain whose centre crossed a face of a one-sided mesh, and touches nothing from the
+  // grains' side: as for a one-sided analytic wall, a negative distance pushes it back, and its
+  // overlap (beyond the radius) is seen by the instability check. (A grain over one face of a
+  // sharp edge may lie behind the other's plane: it has a contact from the front, so no crossing.)
+  if (count == 0 && crossed < n && std::abs(crossed_s) < r) {
+    const Vec3& nf = g.normal[cand[crossed]];
+    out[count++] = {x - crossed_s * nf, g.grain_side > 0 ? Vec3(-nf) : nf, -std::abs(crossed_s)};
   }
   return count;
 }

@@ -42,7 +42,10 @@ struct MeshGeometry {
 
 // Builds connectivity, edge classes and the hierarchy. A flat edge is one whose two triangles'
 // normals agree to 1e-9 rad; otherwise the neighbour's far vertex below (above) this triangle's
-// plane makes it convex (concave).
+// plane makes it convex (concave), seen from the +normal side. The contact rule needs only the
+// connectivity, whichever side the grain is on: seen from the grain, an edge point of a concave
+// edge is never a local minimum (its faces come closer), and one of a convex edge is exactly
+// when both faces agree on it; the classes are kept for diagnostics and tests.
 // grain_side: +1, -1, 0 as MeshGeometry::grain_side, or 2 for the default (+1 if closed, else 0).
 std::shared_ptr<const MeshGeometry> build_mesh_geometry(TriangleMesh mesh, int grain_side = 2);
 
@@ -55,7 +58,7 @@ void mesh_candidates(const MeshGeometry& g, const Vec3& x, double reach,
 struct MeshContactPoint {
   Vec3 point;       // m, closest surface point
   Vec3 normal;      // unit, from the sphere's centre towards the surface
-  double distance;  // m, from the centre to the surface
+  double distance;  // m, from the centre to the surface (negative: the centre crossed it)
 };
 
 // Closest point of the whole surface to x, visiting every triangle (for set-up checks and
@@ -72,13 +75,15 @@ constexpr int kMaxMeshContacts = 4;  // distinct contacts of one grain with one 
 // Contacts of a sphere (centre x, radius r, wall frame) with the candidate triangles
 // cand[0..n): every point of the surface within r where the distance is locally minimal,
 // each once. Returns how many were written to out (at most kMaxMeshContacts, the deepest kept).
+// A centre that has crossed a face of a one-sided mesh (and touches nothing from the grains'
+// side) gives one contact with a negative distance, as a one-sided analytic wall does.
 int mesh_contacts(const MeshGeometry& g, const Vec3& x, double r, const std::uint32_t* cand,
                   std::size_t n, MeshContactPoint* out);
 
 // Grain-mesh candidate lists with history: for each listed grain, its candidate triangles and up
-// to kMaxMeshContacts contact slots. A contact takes over the history of the slot whose last
-// normal is nearest its own (within 60 degrees), so a grain sliding from one triangle to the
-// next, or round a convex edge, keeps its tangential and rolling springs.
+// to kMaxMeshContacts contact slots. Each contact, in order, takes over the history of the free
+// slot whose last normal is nearest its own (within 60 degrees), so a grain sliding from one
+// triangle to the next, or round a convex edge, keeps its tangential and rolling springs.
 struct MeshContactSlot {
   Vec3 normal = Vec3::Zero();  // wall frame, last step; zero = free slot
   ContactHistory history;

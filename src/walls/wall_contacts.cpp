@@ -38,7 +38,8 @@ void rebuild_wall_lists(const Particles& p, const std::vector<Wall>& walls, doub
 #pragma omp parallel num_threads(nt)
     {
       const int t = omp_get_thread_num();
-      const std::size_t i0 = n * t / nt, i1 = n * (t + 1) / nt;
+      const std::size_t team = std::size_t(omp_get_num_threads());
+      const std::size_t i0 = n * t / team, i1 = n * (t + 1) / team;
       for (std::size_t i = i0; i < i1; ++i)
         if (wall.closest(p.position[i]).distance < p.radius[i] + skin)
           part[t].push_back(static_cast<std::uint32_t>(i));
@@ -69,8 +70,9 @@ void rebuild_mesh_lists(const Particles& p, const std::vector<Wall>& walls, doub
 #pragma omp parallel num_threads(nt)
     {
       const int t = omp_get_thread_num();
+      const std::size_t team = std::size_t(omp_get_num_threads());
       Part& mine = part[t];
-      const std::size_t i0 = n * t / nt, i1 = n * (t + 1) / nt;
+      const std::size_t i0 = n * t / team, i1 = n * (t + 1) / team;
       for (std::size_t i = i0; i < i1; ++i) {
         const Vec3 local = wall.frame.transpose() * (p.position[i] - wall.origin);
         const std::size_t before = mine.cand.size();

@@ -246,6 +246,31 @@ TEST(MeshContact, ConcaveCornerGivesOneContactPerFace) {
               t.max_contacts, exact.max_contacts, df);
   EXPECT_EQ(t.max_contacts, 2);
   EXPECT_LT(df, 1e-9);
+
+  // the same edge from the open mesh's other side (x < 0, z < 0), where it is convex: one
+  // contact, as on the analytic edge (a segment along y through the origin)
+  Wall edge;
+  edge.name = "edge";
+  edge.shape = WallShape::kAxisymmetric;
+  edge.origin0 = Vec3(0, -a, 0);
+  edge.frame0 << 0, 1, 0,  // columns e1 = z, e2 = x, e3 = y
+      0, 0, 1,             //
+      1, 0, 0;
+  edge.z1 = 2 * a;
+  Particles q;
+  const Vec3 dir = Vec3(1, 0, 1).normalized();
+  q.add(0, -(r + 1e-4) * dir + Vec3(0, 0.002, 0), 0.3 * dir + Vec3(0, 0.05, 0), Vec3::Zero(), r,
+        2500, 0);
+  const Trace e = run(q, {edge}, mat, RollingModel::kNone, 2e-6, Vec3::Zero(), 3000);
+  const Trace u = run(q, {mesh}, mat, RollingModel::kNone, 2e-6, Vec3::Zero(), 3000);
+  const double de = relative_difference(e.force, u.force);
+  std::printf(
+      "the concave edge seen from behind (convex): %d contact steps, max contacts %d; "
+      "rel. diff force %.2e\n",
+      u.contact_steps, u.max_contacts, de);
+  EXPECT_GT(u.contact_steps, 100);
+  EXPECT_EQ(u.max_contacts, 1);
+  EXPECT_LT(de, 1e-9);
 }
 
 TEST(MeshContact, ClosedMeshAsContainerHoldsGrainsInside) {
@@ -270,6 +295,23 @@ TEST(MeshContact, ClosedMeshAsContainerHoldsGrainsInside) {
   EXPECT_GT(m.contact_steps, 20000);  // it bounces, then rolls across the grid's lines
   EXPECT_EQ(m.max_contacts, 1);
   EXPECT_LT(df, 1e-9);
+}
+
+TEST(MeshContact, GrainThatCrossedAOneSidedFaceIsPushedBack) {
+  // as a one-sided analytic plane does: a centre 0.2 r behind the top face of a solid box gives
+  // one contact at distance -0.2 r with the outward push; seen from outside it is 0.2 r away
+  const auto g = build_mesh_geometry(grid_cube(0.02, 3));
+  const double r = 2e-3;
+  for (const double dz : {-0.2 * r, 0.2 * r}) {
+    const Vec3 x(0.001, -0.002, 0.01 + dz);
+    std::vector<std::uint32_t> cand;
+    mesh_candidates(*g, x, r, cand);
+    MeshContactPoint mc[kMaxMeshContacts];
+    const int n = mesh_contacts(*g, x, r, cand.data(), cand.size(), mc);
+    ASSERT_EQ(n, 1) << "dz = " << dz;
+    EXPECT_NEAR(mc[0].distance, dz, 1e-15);
+    EXPECT_LT((mc[0].normal - Vec3(0, 0, -1)).norm(), 1e-15);  // from the grain to the surface
+  }
 }
 
 TEST(MeshContact, EdgesAreClassified) {
