@@ -323,6 +323,196 @@ BedRegion read_region(TableReader t) {
   return r;
 }
 
+// A [[bodies]] entry as read before the walls: its mass properties from meshes come later.
+struct PendingBody {
+  bool kinematic = false;
+  WallMotion motion;
+  BodySpec spec;
+  double density = 0;  // kg/m^3: mass properties from the body's closed meshes
+  std::string prefix;  // "bodies.N", for messages
+};
+
+PendingBody read_body(TableReader b, std::size_t index, const std::vector<std::string>& names) {
+  PendingBody pb;
+  pb.prefix = "bodies." + std::to_string(index);
+  pb.spec.name = b.string("name");
+  for (const auto& other : names)
+    b.require(other != pb.spec.name, "name", "another body has this name");
+  const std::string kind = b.string("kind", "dynamic");
+  b.require(kind == "dynamic" || kind == "kinematic", "kind",
+            "must be \"dynamic\" or \"kinematic\"");
+  if (kind == "kinematic") {
+    pb.kinematic = true;
+    b.require(b.has_table("motion"), "motion", "a kinematic body needs [bodies.motion]");
+    pb.motion = read_motion(b.table("motion"));
+    b.finish();
+    return pb;
+  }
+  BodySpec& bs = pb.spec;
+  bs.velocity = b.vec3("velocity", Vec3::Zero());
+  bs.spin = b.vec3("spin", Vec3::Zero());
+  bs.gravity = b.boolean("gravity", true);
+  if (b.has("density")) {
+    pb.density = b.number("density");
+    b.require(pb.density > 0, "density", "must be > 0 (kg/m^3)");
+    for (const char* k : {"mass", "centre_of_mass", "inertia", "principal_moments"})
+      b.require(!b.has(k), k,
+                "give either density (mass properties from the body's closed "
+                "meshes) or mass, centre_of_mass and inertia, not both");
+  } else {
+    bs.mass = b.number("mass");
+    b.require(bs.mass > 0, "mass", "must be > 0 (kg)");
+    bs.com = b.vec3("centre_of_mass");
+    if (b.has("principal_moments")) {
+      const Vec3 m = b.vec3("principal_moments");
+      bs.inertia = m.asDiagonal();
+      b.require(!b.has("inertia"), "inertia", "give inertia or principal_moments, not both");
+    } else {
+      const std::vector<double> v = b.numbers("inertia");
+      b.require(v.size() == 9 || v.size() == 3, "inertia",
+                "must be [Ixx, Iyy, Izz] or the 9 entries of the tensor, row by row (kg m^2)");
+      if (v.size() == 3) {
+        bs.inertia = Vec3(v[0], v[1], v[2]).asDiagonal();
+      } else {
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) bs.inertia(r, c) = v[3 * r + c];
+        b.require((bs.inertia - bs.inertia.transpose()).norm() <= 1e-12 * bs.inertia.norm(),
+                  "inertia", "must be symmetric");
+      }
+    }
+    // principal moments positive and obeying the triangle inequality I1 + I2 >= I3
+    Eigen::SelfAdjointEigenSolver<Mat3> es(bs.inertia);
+    const Vec3 m = es.eigenvalues();
+    b.require(m.minCoeff() > 0, b.has("inertia") ? "inertia" : "principal_moments",
+              "principal moments must be > 0 (kg m^2)");
+    b.require(m[0] + m[1] >= m[2] * (1 - 1e-9), b.has("inertia") ? "inertia" : "principal_moments",
+              "no rigid body has these moments: the two smaller must sum to at least the "
+              "largest");
+  }
+  b.finish();
+  return pb;
+}
+
+// After the walls: kinematic bodies hand their motion to their walls, dynamic ones are
+// renumbered (Wall::body indexes Scenario::bodies) and get their mass properties from meshes.
+void attach_bodies(Scenario& s, const std::vector<PendingBody>& pending, const std::string& file) {
+  std::vector<int> dynamic_index(pending.size(), -1);
+  for (std::size_t k = 0; k < pending.size(); ++k)
+    if (!pending[k].kinematic) {
+      dynamic_index[k] = int(s.bodies.size());
+      s.bodies.push_back(pending[k].spec);
+    }
+  std::vector<int> walls_of(pending.size(), 0);
+  for (Wall& w : s.walls) {
+    if (w.body < 0) continue;
+    ++walls_of[w.body];
+    if (pending[w.body].kinematic) {
+      w.motion = pending[w.body].motion;
+      w.body = -1;
+    } else {
+      w.body = dynamic_index[w.body];
+    }
+  }
+  for (std::size_t k = 0; k < pending.size(); ++k) {
+    if (walls_of[k] == 0)
+      throw InputError(
+          file, pending[k].prefix + ".name", pending[k].spec.name,
+          "no wall belongs to this body (give walls body = \"" + pending[k].spec.name + "\")");
+    if (pending[k].kinematic || pending[k].density == 0) continue;
+    // mass properties of the body's closed meshes together, placed as at t = 0 (the meshes'
+    // volumes add: meshes that overlap count the shared volume twice)
+    TriangleMesh all;
+    for (const Wall& w : s.walls) {
+      if (w.body != dynamic_index[k]) continue;
+      if (w.shape != WallShape::kMesh) continue;
+      const std::uint32_t base = all.vertices.size();
+      for (const Vec3& v : w.mesh->mesh.vertices) all.vertices.push_back(w.origin0 + w.frame0 * v);
+      for (auto t : w.mesh->mesh.triangles)
+        all.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+      if (!w.mesh->closed)
+        throw InputError(file, pending[k].prefix + ".density", std::to_string(pending[k].density),
+                         "mass properties need closed meshes, but wall '" + w.name + "' (" +
+                             w.mesh->mesh.source +
+                             ") is open: " + std::to_string(boundary_edge_count(w.mesh->mesh)) +
+                             " boundary edges; give mass, centre_of_mass and inertia instead");
+    }
+    if (all.triangles.empty())
+      throw InputError(file, pending[k].prefix + ".density", std::to_string(pending[k].density),
+                       "the body has no mesh wall to compute its mass properties from; give "
+                       "mass, centre_of_mass and inertia instead");
+    const MassProperties mp = mass_properties(all, pending[k].density);
+    BodySpec& bs = s.bodies[dynamic_index[k]];
+    bs.mass = mp.mass;
+    bs.com = mp.centre_of_mass;
+    bs.inertia = mp.inertia_about_com;
+  }
+}
+
+// A mesh the bed settles against is part of the bed's inputs by its content, not its name.
+std::string mesh_fingerprint(const std::vector<Wall>& walls) {
+  std::string text;
+  for (const Wall& w : walls) {
+    if (w.shape != WallShape::kMesh || w.body >= 0) continue;
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the welded vertices and triangles
+    auto mix = [&](const void* data, std::size_t bytes) {
+      const unsigned char* b = static_cast<const unsigned char*>(data);
+      for (std::size_t k = 0; k < bytes; ++k) h = (h ^ b[k]) * 1099511628211ull;
+    };
+    mix(w.mesh->mesh.vertices.data(), w.mesh->mesh.vertices.size() * sizeof(Vec3));
+    mix(w.mesh->mesh.triangles.data(), w.mesh->mesh.triangles.size() * 3 * sizeof(std::uint32_t));
+    text += "\nmesh " + w.name + " content " + std::to_string(h);
+  }
+  return text;
+}
+
+JointSpec read_joint(TableReader j, std::size_t index, const std::vector<PendingBody>& pending) {
+  JointSpec js;
+  js.name = j.string("name", "joint" + std::to_string(index));
+  const std::string type = j.string("type");
+  j.require(type == "fixed" || type == "prismatic", "type", "must be \"fixed\" or \"prismatic\"");
+  js.kind = type == "fixed" ? JointKind::kFixed : JointKind::kPrismatic;
+  auto body_ref = [&](const char* key, bool world_ok) {
+    const std::string name = world_ok ? j.string(key, "world") : j.string(key);
+    if (world_ok && name == "world") return -1;
+    for (std::size_t k = 0; k < pending.size(); ++k)
+      if (pending[k].spec.name == name) {
+        j.require(!pending[k].kinematic, key,
+                  "joints connect dynamic bodies (or a dynamic body and \"world\")");
+        int d = 0;
+        for (std::size_t q = 0; q < k; ++q) d += pending[q].kinematic ? 0 : 1;
+        return d;
+      }
+    j.require(false, key,
+              std::string("no [[bodies]] entry has this name") +
+                  (world_ok ? " (or \"world\" for the fixed frame)" : ""));
+    return -1;
+  };
+  js.body_a = body_ref("body_a", true);
+  js.body_b = body_ref("body_b", false);
+  j.require(js.body_a != js.body_b, "body_b", "must differ from body_a");
+  js.anchor = j.vec3("anchor");
+  if (js.kind == JointKind::kPrismatic) {
+    js.axis = unit(j, "axis", Vec3::UnitZ());
+    js.lower = j.number("lower", js.lower);
+    js.upper = j.number("upper", js.upper);
+    j.require(js.lower <= 0, "lower",
+              "the limits must bracket the initial extension 0: lower <= 0 <= upper (m)");
+    j.require(js.upper >= 0, "upper",
+              "the limits must bracket the initial extension 0: lower <= 0 <= upper (m)");
+    if (j.has_table("force")) {
+      TableReader f = j.table("force");
+      js.law.preload = f.number("preload", 0.0);
+      js.law.stiffness = f.number("stiffness", 0.0);
+      js.law.damping = f.number("damping", 0.0);
+      f.require(js.law.stiffness >= 0, "stiffness", "must be >= 0 (N/m)");
+      f.require(js.law.damping >= 0, "damping", "must be >= 0 (N s/m)");
+      f.finish();
+    }
+  }
+  j.finish();
+  return js;
+}
+
 }  // namespace
 
 std::filesystem::path find_asset(const std::filesystem::path& relative,
@@ -472,81 +662,11 @@ Scenario load_scenario(const std::filesystem::path& path,
   }
 
   // [[bodies]] before [[walls]] (walls name their body), mass properties after (from meshes).
-  struct PendingBody {
-    bool kinematic = false;
-    WallMotion motion;
-    BodySpec spec;
-    double density = 0;  // kg/m^3: mass properties from the body's closed meshes
-    std::string prefix;
-  };
   std::vector<PendingBody> pending;
-  {
-    std::size_t i = 0;
-    for (TableReader b : top.tables("bodies")) {
-      PendingBody pb;
-      pb.prefix = "bodies." + std::to_string(i++);
-      pb.spec.name = b.string("name");
-      for (const auto& other : s.body_names)
-        b.require(other != pb.spec.name, "name", "another body has this name");
-      s.body_names.push_back(pb.spec.name);
-      const std::string kind = b.string("kind", "dynamic");
-      b.require(kind == "dynamic" || kind == "kinematic", "kind",
-                "must be \"dynamic\" or \"kinematic\"");
-      if (kind == "kinematic") {
-        pb.kinematic = true;
-        b.require(b.has_table("motion"), "motion", "a kinematic body needs [bodies.motion]");
-        pb.motion = read_motion(b.table("motion"));
-        b.finish();
-        pending.push_back(pb);
-        continue;
-      }
-      BodySpec& bs = pb.spec;
-      bs.velocity = b.vec3("velocity", Vec3::Zero());
-      bs.spin = b.vec3("spin", Vec3::Zero());
-      bs.gravity = b.boolean("gravity", true);
-      if (b.has("density")) {
-        pb.density = b.number("density");
-        b.require(pb.density > 0, "density", "must be > 0 (kg/m^3)");
-        for (const char* k : {"mass", "centre_of_mass", "inertia", "principal_moments"})
-          b.require(!b.has(k), k,
-                    "give either density (mass properties from the body's closed "
-                    "meshes) or mass, centre_of_mass and inertia, not both");
-      } else {
-        bs.mass = b.number("mass");
-        b.require(bs.mass > 0, "mass", "must be > 0 (kg)");
-        bs.com = b.vec3("centre_of_mass");
-        if (b.has("principal_moments")) {
-          const Vec3 m = b.vec3("principal_moments");
-          bs.inertia = m.asDiagonal();
-          b.require(!b.has("inertia"), "inertia", "give inertia or principal_moments, not both");
-        } else {
-          const std::vector<double> v = b.numbers("inertia");
-          b.require(v.size() == 9 || v.size() == 3, "inertia",
-                    "must be [Ixx, Iyy, Izz] or the 9 entries of the tensor, row by row (kg m^2)");
-          if (v.size() == 3) {
-            bs.inertia = Vec3(v[0], v[1], v[2]).asDiagonal();
-          } else {
-            for (int r = 0; r < 3; ++r)
-              for (int c = 0; c < 3; ++c) bs.inertia(r, c) = v[3 * r + c];
-            b.require((bs.inertia - bs.inertia.transpose()).norm() <= 1e-12 * bs.inertia.norm(),
-                      "inertia", "must be symmetric");
-          }
-        }
-        // principal moments positive and obeying the triangle inequality I1 + I2 >= I3
-        Eigen::SelfAdjointEigenSolver<Mat3> es(bs.inertia);
-        const Vec3 m = es.eigenvalues();
-        b.require(m.minCoeff() > 0, b.has("inertia") ? "inertia" : "principal_moments",
-                  "principal moments must be > 0 (kg m^2)");
-        b.require(m[0] + m[1] >= m[2] * (1 - 1e-9),
-                  b.has("inertia") ? "inertia" : "principal_moments",
-                  "no rigid body has these moments: the two smaller must sum to at least the "
-                  "largest");
-      }
-      b.finish();
-      pending.push_back(pb);
-    }
+  for (TableReader b : top.tables("bodies")) {
+    pending.push_back(read_body(b, pending.size(), s.body_names));
+    s.body_names.push_back(pending.back().spec.name);
   }
-
   {
     std::size_t i = 0;
     for (TableReader w : top.tables("walls")) {
@@ -557,120 +677,11 @@ Scenario load_scenario(const std::filesystem::path& path,
                            "another wall has this name; wall names label the output");
       ++i;
     }
-    // kinematic bodies hand their motion to their walls; dynamic ones are renumbered
-    std::vector<int> dynamic_index(pending.size(), -1);
-    for (std::size_t k = 0; k < pending.size(); ++k)
-      if (!pending[k].kinematic) {
-        dynamic_index[k] = int(s.bodies.size());
-        s.bodies.push_back(pending[k].spec);
-      }
-    std::vector<int> walls_of(pending.size(), 0);
-    for (Wall& w : s.walls) {
-      if (w.body < 0) continue;
-      ++walls_of[w.body];
-      if (pending[w.body].kinematic) {
-        w.motion = pending[w.body].motion;
-        w.body = -1;
-      } else {
-        w.body = dynamic_index[w.body];
-      }
-    }
-    for (std::size_t k = 0; k < pending.size(); ++k) {
-      if (walls_of[k] == 0)
-        throw InputError(
-            file, pending[k].prefix + ".name", pending[k].spec.name,
-            "no wall belongs to this body (give walls body = \"" + pending[k].spec.name + "\")");
-      if (pending[k].kinematic || pending[k].density == 0) continue;
-      // mass properties of the body's closed meshes together, placed as at t = 0 (the meshes'
-      // volumes add: meshes that overlap count the shared volume twice)
-      TriangleMesh all;
-      for (const Wall& w : s.walls) {
-        if (w.body != dynamic_index[k]) continue;
-        if (w.shape != WallShape::kMesh) continue;
-        const std::uint32_t base = all.vertices.size();
-        for (const Vec3& v : w.mesh->mesh.vertices)
-          all.vertices.push_back(w.origin0 + w.frame0 * v);
-        for (auto t : w.mesh->mesh.triangles)
-          all.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
-        if (!w.mesh->closed)
-          throw InputError(file, pending[k].prefix + ".density", std::to_string(pending[k].density),
-                           "mass properties need closed meshes, but wall '" + w.name + "' (" +
-                               w.mesh->mesh.source +
-                               ") is open: " + std::to_string(boundary_edge_count(w.mesh->mesh)) +
-                               " boundary edges; give mass, centre_of_mass and inertia instead");
-      }
-      if (all.triangles.empty())
-        throw InputError(file, pending[k].prefix + ".density", std::to_string(pending[k].density),
-                         "the body has no mesh wall to compute its mass properties from; give "
-                         "mass, centre_of_mass and inertia instead");
-      const MassProperties mp = mass_properties(all, pending[k].density);
-      BodySpec& bs = s.bodies[dynamic_index[k]];
-      bs.mass = mp.mass;
-      bs.com = mp.centre_of_mass;
-      bs.inertia = mp.inertia_about_com;
-    }
+    attach_bodies(s, pending, file);
   }
-
-  // A mesh the bed settles against is part of the bed's inputs by its content, not its name.
-  for (const Wall& w : s.walls) {
-    if (w.shape != WallShape::kMesh || w.body >= 0) continue;
-    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the welded vertices and triangles
-    auto mix = [&](const void* data, std::size_t bytes) {
-      const unsigned char* b = static_cast<const unsigned char*>(data);
-      for (std::size_t k = 0; k < bytes; ++k) h = (h ^ b[k]) * 1099511628211ull;
-    };
-    mix(w.mesh->mesh.vertices.data(), w.mesh->mesh.vertices.size() * sizeof(Vec3));
-    mix(w.mesh->mesh.triangles.data(), w.mesh->mesh.triangles.size() * 3 * sizeof(std::uint32_t));
-    s.bed_inputs += "\nmesh " + w.name + " content " + std::to_string(h);
-  }
-
-  for (TableReader j : top.tables("joints")) {
-    JointSpec js;
-    js.name = j.string("name", "joint" + std::to_string(s.joints.size()));
-    const std::string type = j.string("type");
-    j.require(type == "fixed" || type == "prismatic", "type", "must be \"fixed\" or \"prismatic\"");
-    js.kind = type == "fixed" ? JointKind::kFixed : JointKind::kPrismatic;
-    auto body_ref = [&](const char* key, bool world_ok) {
-      const std::string name = world_ok ? j.string(key, "world") : j.string(key);
-      if (world_ok && name == "world") return -1;
-      for (std::size_t k = 0; k < pending.size(); ++k)
-        if (pending[k].spec.name == name) {
-          j.require(!pending[k].kinematic, key,
-                    "joints connect dynamic bodies (or a dynamic body and \"world\")");
-          int d = 0;
-          for (std::size_t q = 0; q < k; ++q) d += pending[q].kinematic ? 0 : 1;
-          return d;
-        }
-      j.require(false, key,
-                std::string("no [[bodies]] entry has this name") +
-                    (world_ok ? " (or \"world\" for the fixed frame)" : ""));
-      return -1;
-    };
-    js.body_a = body_ref("body_a", true);
-    js.body_b = body_ref("body_b", false);
-    j.require(js.body_a != js.body_b, "body_b", "must differ from body_a");
-    js.anchor = j.vec3("anchor");
-    if (js.kind == JointKind::kPrismatic) {
-      js.axis = unit(j, "axis", Vec3::UnitZ());
-      js.lower = j.number("lower", js.lower);
-      js.upper = j.number("upper", js.upper);
-      j.require(js.lower <= 0, "lower",
-                "the limits must bracket the initial extension 0: lower <= 0 <= upper (m)");
-      j.require(js.upper >= 0, "upper",
-                "the limits must bracket the initial extension 0: lower <= 0 <= upper (m)");
-      if (j.has_table("force")) {
-        TableReader f = j.table("force");
-        js.law.preload = f.number("preload", 0.0);
-        js.law.stiffness = f.number("stiffness", 0.0);
-        js.law.damping = f.number("damping", 0.0);
-        f.require(js.law.stiffness >= 0, "stiffness", "must be >= 0 (N/m)");
-        f.require(js.law.damping >= 0, "damping", "must be >= 0 (N s/m)");
-        f.finish();
-      }
-    }
-    j.finish();
-    s.joints.push_back(js);
-  }
+  s.bed_inputs += mesh_fingerprint(s.walls);
+  for (TableReader j : top.tables("joints"))
+    s.joints.push_back(read_joint(j, s.joints.size(), pending));
 
   {
     TableReader g = top.table("grains");
