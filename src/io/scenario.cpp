@@ -586,6 +586,7 @@ Scenario load_scenario(const std::filesystem::path& path,
     t.require(s.max_overlap_ratio > 0, "max_overlap_ratio", "must be > 0");
     s.max_initial_overlap = t.number("max_initial_overlap", s.max_initial_overlap);
     t.require(s.max_initial_overlap >= 0, "max_initial_overlap", "must be >= 0");
+    s.body_collisions = t.boolean("body_collisions", false);
     t.finish();
   }
 
@@ -680,6 +681,16 @@ Scenario load_scenario(const std::filesystem::path& path,
     attach_bodies(s, pending, file);
   }
   s.bed_inputs += mesh_fingerprint(s.walls);
+  if (s.body_collisions)
+    for (std::size_t w = 0; w < s.walls.size(); ++w) {
+      const Wall& wall = s.walls[w];
+      if (wall.body >= 0 && wall.shape != WallShape::kMesh &&
+          !(wall.shape == WallShape::kSphereShell && wall.side == WallSide::kOuter))
+        throw InputError(file, "simulation.body_collisions", "true",
+                         "Bullet's collisions between bodies take the shapes of mesh walls "
+                         "(their convex hulls) and outer shells; wall '" +
+                             wall.name + "' of a body is neither");
+    }
   for (TableReader j : top.tables("joints"))
     s.joints.push_back(read_joint(j, s.joints.size(), pending));
 

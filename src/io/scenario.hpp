@@ -81,6 +81,7 @@ struct Scenario {
   int threads = 1;
   double max_overlap_ratio = 0.1;     // a run stops when an overlap exceeds this / radius
   double max_initial_overlap = 0.01;  // initial overlaps above this / radius are refused
+  bool body_collisions = false;       // Bullet's collisions between bodies (meshes and shells)
 
   std::vector<Material> materials;
   std::map<std::string, std::uint16_t> material_index;

@@ -40,7 +40,8 @@ struct RigidBodies::Impl {
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  btSphereShape shape{1.0};  // placeholder: Bullet's collision between bodies is off
+  btSphereShape shape{1.0};  // placeholder for bodies that collide with no other body
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;  // of the bodies that do
   std::vector<std::unique_ptr<btRigidBody>> bodies;
   std::vector<Mat3> principal0;  // principal axes at t = 0 (world), columns
   std::vector<std::unique_ptr<btTypedConstraint>> constraints;
@@ -52,12 +53,20 @@ struct RigidBodies::Impl {
   }
 };
 
-RigidBodies::RigidBodies(std::vector<BodySpec> bodies, std::vector<JointSpec> joints)
+RigidBodies::RigidBodies(std::vector<BodySpec> bodies, std::vector<JointSpec> joints,
+                         const std::vector<BodyCollision>& collisions)
     : impl_(std::make_unique<Impl>()), specs_(std::move(bodies)), joints_(std::move(joints)) {
   Impl& m = *impl_;
   m.world.setGravity(btVector3(0, 0, 0));  // gravity is kicked with the contact forces
   m.world.getSolverInfo().m_numIterations = 50;
-  for (const BodySpec& s : specs_) {
+  m.world.getSolverInfo().m_restitutionVelocityThreshold = 0;  // restitution at any speed
+  // Overlaps of colliding bodies are corrected in position only (split impulse at any depth):
+  // Bullet's default folds shallow ones into the velocity (erp overlap / dt), which added
+  // 0.2 m/s to the rebound of two spheres meeting at 1 m/s with dt = 1e-5 s.
+  m.world.getSolverInfo().m_splitImpulse = true;
+  m.world.getSolverInfo().m_splitImpulsePenetrationThreshold = 0;
+  for (std::size_t index = 0; index < specs_.size(); ++index) {
+    const BodySpec& s = specs_[index];
     Eigen::SelfAdjointEigenSolver<Mat3> eig_solver(s.inertia);
     Mat3 axes = eig_solver.eigenvectors();
     if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
@@ -76,8 +85,39 @@ RigidBodies::RigidBodies(std::vector<BodySpec> bodies, std::vector<JointSpec> jo
     body->setActivationState(DISABLE_DEACTIVATION);
     // Euler's equations need the gyroscopic term; Bullet integrates none unless asked (DESIGN.md)
     body->setFlags(BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
-    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
-    m.world.addRigidBody(body.get(), 1, 0);  // collides with nothing
+    const bool collides = index < collisions.size() && !collisions[index].parts.empty();
+    if (collides) {
+      // the body's own shape in its principal frame: spheres and convex hulls, margins of
+      // 1e-5 m (Bullet's default of 4 cm would be larger than many of these bodies)
+      auto compound = std::make_unique<btCompoundShape>();
+      for (const CollisionPart& part : collisions[index].parts) {
+        std::unique_ptr<btCollisionShape> child;
+        btTransform at;
+        at.setIdentity();
+        if (part.sphere) {
+          child = std::make_unique<btSphereShape>(part.radius);
+          at.setOrigin(bt(Vec3(axes.transpose() * (part.centre - s.com))));
+        } else {
+          auto hull = std::make_unique<btConvexHullShape>();
+          for (const Vec3& p : part.points)
+            hull->addPoint(bt(Vec3(axes.transpose() * (p - s.com))), false);
+          hull->recalcLocalAabb();
+          hull->setMargin(1e-5);
+          child = std::move(hull);
+        }
+        compound->addChildShape(at, child.get());
+        m.shapes.push_back(std::move(child));
+      }
+      body->setCollisionShape(compound.get());
+      m.shapes.push_back(std::move(compound));
+      body->setRestitution(collisions[index].restitution);
+      body->setFriction(collisions[index].friction);
+      m.world.addRigidBody(body.get(), 1, 1);  // collides with the other colliding bodies
+    } else {
+      body->setCollisionFlags(body->getCollisionFlags() |
+                              btCollisionObject::CF_NO_CONTACT_RESPONSE);
+      m.world.addRigidBody(body.get(), 1, 0);  // collides with nothing
+    }
     body->setGravity(btVector3(0, 0, 0));
     m.principal0.push_back(axes);
     m.bodies.push_back(std::move(body));

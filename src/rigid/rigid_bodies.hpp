@@ -48,6 +48,22 @@ struct JointSpec {
   AxialForceLaw law;
 };
 
+// Bullet's own collision shape of a body, for collisions between bodies (off unless asked for:
+// simulation.body_collisions). Parts in world coordinates at t = 0: spheres (shell walls) and
+// convex hulls (of mesh walls: a concave mesh collides as its hull with other bodies; grains
+// always see the exact mesh).
+struct CollisionPart {
+  bool sphere = true;
+  Vec3 centre = Vec3::Zero();  // m (sphere)
+  double radius = 0;           // m (sphere)
+  std::vector<Vec3> points;    // m (hull)
+};
+struct BodyCollision {
+  std::vector<CollisionPart> parts;  // empty: the body collides with no other body
+  double restitution = 0;            // Bullet uses the product of the two bodies' values
+  double friction = 0;               // Bullet uses the product of the two bodies' values
+};
+
 // Dynamic state of one body, for checkpoints (bit-identical restart).
 struct BodyState {
   Vec3 com;
@@ -57,7 +73,9 @@ struct BodyState {
 
 class RigidBodies {
  public:
-  RigidBodies(std::vector<BodySpec> bodies, std::vector<JointSpec> joints);
+  // collisions: one per body, or empty for no collisions between bodies (the default).
+  RigidBodies(std::vector<BodySpec> bodies, std::vector<JointSpec> joints,
+              const std::vector<BodyCollision>& collisions = {});
   ~RigidBodies();
   RigidBodies(const RigidBodies&) = delete;
   RigidBodies& operator=(const RigidBodies&) = delete;

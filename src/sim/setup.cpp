@@ -119,6 +119,38 @@ void check_initial_overlaps(const Scenario& s, const Particles& p, const std::ve
   }
 }
 
+namespace {
+
+// Bullet's collision shapes of the dynamic bodies, when simulation.body_collisions asks for them:
+// outer shells as spheres, meshes as their convex hulls. Bullet multiplies the two bodies'
+// restitution and friction, so each body gets the square root of its first wall's material
+// values: two bodies of one material collide with that material's coefficients.
+std::vector<BodyCollision> body_collisions(const Scenario& s) {
+  std::vector<BodyCollision> c;
+  if (!s.body_collisions) return c;
+  c.resize(s.bodies.size());
+  for (const Wall& w : s.walls) {
+    if (w.body < 0) continue;
+    BodyCollision& b = c[w.body];
+    if (b.parts.empty()) {
+      b.restitution = std::sqrt(s.materials[w.material].restitution_normal);
+      b.friction = std::sqrt(s.materials[w.material].friction_static);
+    }
+    CollisionPart part;
+    if (w.shape == WallShape::kSphereShell) {
+      part.centre = w.origin0;
+      part.radius = w.shell_radius;
+    } else {  // a mesh (load_scenario refuses other shapes)
+      part.sphere = false;
+      for (const Vec3& v : w.mesh->mesh.vertices) part.points.push_back(w.origin0 + w.frame0 * v);
+    }
+    b.parts.push_back(std::move(part));
+  }
+  return c;
+}
+
+}  // namespace
+
 Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress) {
   Setup out;
   const Particles masses = grain_masses(s);
@@ -247,7 +279,8 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
 
   out.sim = std::make_unique<Simulation>(grains, s.walls, s.materials, contact_for(s, d),
                                          s.pair_overrides, settings_for(s, d, threads));
-  if (!s.bodies.empty()) out.sim->attach_bodies(std::make_unique<RigidBodies>(s.bodies, s.joints));
+  if (!s.bodies.empty())
+    out.sim->attach_bodies(std::make_unique<RigidBodies>(s.bodies, s.joints, body_collisions(s)));
   if (have_start) {
     // keep the bed's grain-grain springs: extend its rows with empty rows for added grains
     CheckpointState carry = start;

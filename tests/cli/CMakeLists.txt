@@ -23,6 +23,7 @@ regolith_bad_input(unknown_body "unknown_body\\.toml: key 'walls\\.1\\.body' = '
 regolith_bad_input(missing_mesh "missing_mesh\\.toml: key 'walls\\.1\\.file' = \"geometry/no_such_mesh\\.stl\": no such mesh file" validate ${B}/missing_mesh.toml)
 regolith_bad_input(degenerate_mesh "degenerate_mesh\\.toml: key 'walls\\.1\\.file' = \"degenerate\\.obj\": .*degenerate\\.obj: triangle 2 .*line 9.* is degenerate" validate ${B}/degenerate_mesh.toml)
 regolith_bad_input(impossible_inertia "bad_inertia\\.toml: key 'bodies\\.0\\.principal_moments' = .*no rigid body has these moments" validate ${B}/bad_inertia.toml)
+regolith_bad_input(body_collisions_shape "body_collisions_disk\\.toml: key 'simulation\\.body_collisions' = true: .*wall 'odd' of a body is neither" validate ${B}/body_collisions_disk.toml)
 regolith_bad_input(grain_inside_mesh "grain_inside_mesh\\.toml: key 'grains': grain 0 lies inside the closed mesh of wall 'box'" run ${B}/grain_inside_mesh.toml --out ${CMAKE_CURRENT_BINARY_DIR}/out_inside)
 
 add_test(NAME cli.bundled_scenarios_validate

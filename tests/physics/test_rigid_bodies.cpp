@@ -233,6 +233,44 @@ TEST(RigidBodies, FreeBodyStruckByGrainsConservesMomentum) {
   EXPECT_LT(sum_err, 1e-12 * f_max);
 }
 
+TEST(RigidBodies, BulletCollisionsBetweenBodiesWhenAskedFor) {
+  // two 1 kg spheres of radius 5 cm head-on at a closing speed of 1 m/s in zero gravity, with
+  // Bullet's collisions on (simulation.body_collisions): momentum conserved, the separation
+  // speed is the product of the two restitutions times the closing speed
+  for (const double eps : {1.0, 0.5}) {
+    BodySpec a = body(1.0, Vec3::Constant(1e-3), Vec3::Zero());
+    a.com = Vec3(-0.06, 0, 0);
+    a.velocity = Vec3(0.5, 0, 0);
+    BodySpec b = body(1.0, Vec3::Constant(1e-3), Vec3::Zero());
+    b.com = Vec3(0.06, 0, 0);
+    b.velocity = Vec3(-0.5, 0, 0);
+    std::vector<BodyCollision> c(2);
+    for (int k = 0; k < 2; ++k) {
+      CollisionPart part;
+      part.centre = k == 0 ? a.com : b.com;
+      part.radius = 0.05;
+      c[k].parts = {part};
+      c[k].restitution = std::sqrt(eps);
+    }
+    RigidBodies rb({a, b}, {}, c);
+    for (int k = 0; k < 10000; ++k) rb.drift(1e-5);  // 0.1 s: they meet after 0.02 s
+    const double separation_speed = rb.velocity(1).x() - rb.velocity(0).x();
+    std::printf(
+        "bodies colliding in Bullet, restitution %.2f: separation speed %.6f m/s, total "
+        "momentum %.2e kg m/s\n",
+        eps, separation_speed, rb.momentum().norm());
+    EXPECT_NEAR(separation_speed, eps * 1.0, 0.02 * eps);
+    EXPECT_LT(rb.momentum().norm(), 1e-12);
+  }
+  // off by default: the same spheres pass through each other
+  BodySpec a = body(1.0, Vec3::Constant(1e-3), Vec3::Zero());
+  a.com = Vec3(-0.06, 0, 0);
+  a.velocity = Vec3(0.5, 0, 0);
+  RigidBodies free({a}, {});
+  for (int k = 0; k < 10000; ++k) free.drift(1e-5);
+  EXPECT_NEAR(free.velocity(0).x(), 0.5, 1e-15);
+}
+
 TEST(RigidBodies, FixedJointMovesBodiesAsOne) {
   // a 1 kg body fixed to a 2 kg body at rest; a 3 N s impulse on the first sets both moving at
   // 1 m/s (momentum shared), and an off-axis angular impulse turns the pair as one
