@@ -274,8 +274,9 @@ int command_run(const RunOptions& o) {
          << s.resolved_toml << "\n";
   std::vector<std::string> material_names;
   for (const Material& m : s.materials) material_names.push_back(m.name);
+  const std::vector<std::string> recorded_bodies = contact_bodies(s);
   RunOutput out(o.out_dir, stem, header.str(), material_names, sim.grains, columns_for(sim, probes),
-                meshes_for(sim), contact_bodies(s));
+                meshes_for(sim), recorded_bodies);
 
   const double dt = sim.settings().dt;
   const std::int64_t total_steps = std::llround(s.duration / dt);
@@ -284,7 +285,7 @@ int command_run(const RunOptions& o) {
   const std::int64_t ckpt_every = every(s.output.checkpoint_interval, s.duration / 10, dt);
   const fs::path ckpt_path = fs::path(o.out_dir) / (s.name + "_checkpoint.h5");
 
-  const bool record_contacts = !contact_bodies(s).empty();
+  const bool record_contacts = !recorded_bodies.empty();
   // record the contacts only in the force pass of a step that ends on a snapshot
   auto arm_recording = [&](std::int64_t next) {
     if (record_contacts) sim.set_contact_recording(next % snap_every == 0 || next == total_steps);

@@ -173,6 +173,19 @@ struct RunOutput::Impl : hdf5::CheckedWriter {
     write_string_attribute(obj, "description", description);
   }
 
+  // A list of names as a (count) dataset of fixed-length strings, written once.
+  void write_names(hid_t loc, const char* name, const std::vector<std::string>& names,
+                   const std::string& description) const {
+    std::size_t longest = 1;
+    for (const auto& m : names) longest = std::max(longest, m.size());
+    std::string buf(names.size() * longest, '\0');
+    for (std::size_t i = 0; i < names.size(); ++i)
+      buf.replace(i * longest, names[i].size(), names[i]);
+    Hid type = string_type(longest);
+    const hsize_t dims[1] = {names.size()};
+    write_fixed(loc, name, type, type, 1, dims, buf.data(), "", description);
+  }
+
   // A fixed-size dataset written once, at creation.
   void write_fixed(hid_t loc, const char* name, hid_t file_type, hid_t mem_type, int rank,
                    const hsize_t* dims, const void* data, const std::string& unit,
@@ -297,18 +310,20 @@ struct RunOutput::Impl : hdf5::CheckedWriter {
              number_type + "\" Precision=\"" + precision + "\" Format=\"HDF\">" + h5 + ":" + path +
              "</DataItem>\n";
     };
+    // snapshot i of an (S,N,3) dataset: start (i,0,0), stride (1,1,1), count (1,N,3)
+    auto slab_of = [&](std::size_t i, const std::string& rows, const std::string& path,
+                       const char* indent) {
+      const std::string in = indent;
+      return in + "<DataItem ItemType=\"HyperSlab\" Dimensions=\"1 " + rows +
+             " 3\" Type=\"HyperSlab\">\n" + in +
+             "  <DataItem Dimensions=\"3 3\" Format=\"XML\" NumberType=\"UInt\">" +
+             std::to_string(i) + " 0 0 1 1 1 1 " + rows + " 3</DataItem>\n" + in +
+             "  <DataItem Dimensions=\"" + s + " " + rows +
+             " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + h5 + ":" + path +
+             "</DataItem>\n" + in + "</DataItem>\n";
+    };
     for (std::size_t i = 0; i < snapshot_times.size(); ++i) {
-      // snapshot i of an (S,N,3) dataset: start (i,0,0), stride (1,1,1), count (1,N,3)
-      auto slab = [&](const char* path, const char* indent) {
-        const std::string in = indent;
-        return in + "<DataItem ItemType=\"HyperSlab\" Dimensions=\"1 " + n +
-               " 3\" Type=\"HyperSlab\">\n" + in +
-               "  <DataItem Dimensions=\"3 3\" Format=\"XML\" NumberType=\"UInt\">" +
-               std::to_string(i) + " 0 0 1 1 1 1 " + n + " 3</DataItem>\n" + in +
-               "  <DataItem Dimensions=\"" + s + " " + n +
-               " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + h5 + ":" + path +
-               "</DataItem>\n" + in + "</DataItem>\n";
-      };
+      auto slab = [&](const char* path, const char* indent) { return slab_of(i, n, path, indent); };
       char name[32];
       std::snprintf(name, sizeof name, "snapshot_%06zu", i);
       x += std::string("      <Grid Name=\"") + name + "\" GridType=\"Uniform\">\n";
@@ -341,14 +356,7 @@ struct RunOutput::Impl : hdf5::CheckedWriter {
              "</DataItem>\n";
         x += "        </Topology>\n";
         x += "        <Geometry GeometryType=\"XYZ\">\n";
-        x += "          <DataItem ItemType=\"HyperSlab\" Dimensions=\"1 " + nv +
-             " 3\" Type=\"HyperSlab\">\n";
-        x += "            <DataItem Dimensions=\"3 3\" Format=\"XML\" NumberType=\"UInt\">" +
-             std::to_string(i) + " 0 0 1 1 1 1 " + nv + " 3</DataItem>\n";
-        x += "            <DataItem Dimensions=\"" + s + " " + nv +
-             " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + h5 +
-             ":/snapshots/mesh_vertices/" + name + "</DataItem>\n";
-        x += "          </DataItem>\n";
+        x += slab_of(i, nv, "/snapshots/mesh_vertices/" + name, "          ");
         x += "        </Geometry>\n";
         x += "      </Grid>\n";
       }
@@ -430,17 +438,8 @@ RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
     o.describe(dset, "", "resolved scenario (TOML) the run was started with");
   }
 
-  {  // material names, indexed by /grains/material
-    std::size_t longest = 1;
-    for (const auto& m : material_names) longest = std::max(longest, m.size());
-    std::string buf(material_names.size() * longest, '\0');
-    for (std::size_t i = 0; i < material_names.size(); ++i)
-      buf.replace(i * longest, material_names[i].size(), material_names[i]);
-    Hid type = string_type(longest);
-    const hsize_t dims[1] = {material_names.size()};
-    o.write_fixed(o.file, "materials", type, type, 1, dims, buf.data(), "",
-                  "material names; /grains/material indexes this list");
-  }
+  o.write_names(o.file, "materials", material_names,
+                "material names; /grains/material indexes this list");
 
   {  // constant per-grain fields
     Hid g = o.checked(H5Gcreate2(o.file, "grains", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
@@ -514,14 +513,7 @@ RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
     o.contacts_on = true;
     Hid g = o.checked(H5Gcreate2(o.file, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                       H5Gclose, "create group /contacts");
-    std::size_t longest = 1;
-    for (const auto& b : contact_bodies) longest = std::max(longest, b.size());
-    std::string buf(contact_bodies.size() * longest, '\0');
-    for (std::size_t i = 0; i < contact_bodies.size(); ++i)
-      buf.replace(i * longest, contact_bodies[i].size(), contact_bodies[i]);
-    Hid type = string_type(longest);
-    const hsize_t dims[1] = {contact_bodies.size()};
-    o.write_fixed(g, "body_names", type, type, 1, dims, buf.data(), "",
+    o.write_names(g, "body_names", contact_bodies,
                   "names of the dynamic bodies; /contacts/body indexes this list");
     const hsize_t three[1] = {3};
     auto col = [&](const char* name, hid_t t, int rank, const char* unit, const char* what) {

@@ -32,6 +32,11 @@ Mat3 eig(const btMatrix3x3& m) {
   return r;
 }
 
+// Joint geometry in the world: anchor points on a and b, their velocities, the axis of a.
+struct JointPose {
+  Vec3 pa, pb, axis, va, vb;
+};
+
 }  // namespace
 
 struct RigidBodies::Impl {
@@ -47,6 +52,26 @@ struct RigidBodies::Impl {
   std::vector<std::unique_ptr<btTypedConstraint>> constraints;
   std::vector<Vec3> anchor_a, anchor_b;  // joint anchor in each body's principal frame
   std::vector<Vec3> axis_a;              // prismatic axis in body a's principal frame
+  // Joint k (spec j) now: anchors fixed in each body's principal frame, axis fixed in body a.
+  JointPose joint_pose(const JointSpec& j, std::size_t k) const {
+    JointPose p;
+    auto world = [&](int body, const Vec3& local, Vec3& v) -> Vec3 {
+      if (body < 0) {
+        v.setZero();
+        return local;
+      }
+      const btRigidBody& rb = *bodies[body];
+      const Vec3 r = eig(rb.getCenterOfMassTransform().getBasis()) * local;
+      v = eig(rb.getLinearVelocity()) + eig(rb.getAngularVelocity()).cross(r);
+      return eig(rb.getCenterOfMassPosition()) + r;
+    };
+    p.pa = world(j.body_a, anchor_a[k], p.va);
+    p.pb = world(j.body_b, anchor_b[k], p.vb);
+    p.axis = j.body_a < 0
+                 ? axis_a[k]
+                 : Vec3(eig(bodies[j.body_a]->getCenterOfMassTransform().getBasis()) * axis_a[k]);
+    return p;
+  }
   ~Impl() {
     for (auto& c : constraints) world.removeConstraint(c.get());
     for (auto& b : bodies) world.removeRigidBody(b.get());
@@ -201,41 +226,12 @@ void RigidBodies::kick(std::size_t b, const Vec3& impulse, const Vec3& angular_i
   body.applyTorqueImpulse(bt(angular_impulse));  // w += I_world^-1 L
 }
 
-// Joint geometry in the world: anchor points on a and b, axis of a.
-namespace {
-struct JointPose {
-  Vec3 pa, pb, axis, va, vb;
-};
-}  // namespace
-
-static JointPose joint_pose(const RigidBodies& rb, const JointSpec& j, const Vec3& anchor_a,
-                            const Vec3& anchor_b, const Vec3& axis_a,
-                            const std::vector<Mat3>& principal0) {
-  JointPose p;
-  auto world = [&](int body, const Vec3& local, Vec3& v) -> Vec3 {
-    if (body < 0) {
-      v.setZero();
-      return local;
-    }
-    const Mat3 basis = rb.rotation(body) * principal0[body];
-    const Vec3 r = basis * local;
-    v = rb.velocity(body) + rb.spin(body).cross(r);
-    return rb.com(body) + r;
-  };
-  p.pa = world(j.body_a, anchor_a, p.va);
-  p.pb = world(j.body_b, anchor_b, p.vb);
-  p.axis = j.body_a < 0 ? axis_a : Vec3(rb.rotation(j.body_a) * principal0[j.body_a] * axis_a);
-  return p;
-}
-
 double RigidBodies::extension(std::size_t j) const {
-  const JointPose p = joint_pose(*this, joints_[j], impl_->anchor_a[j], impl_->anchor_b[j],
-                                 impl_->axis_a[j], impl_->principal0);
+  const JointPose p = impl_->joint_pose(joints_[j], j);
   return p.axis.dot(p.pb - p.pa);
 }
 double RigidBodies::extension_rate(std::size_t j) const {
-  const JointPose p = joint_pose(*this, joints_[j], impl_->anchor_a[j], impl_->anchor_b[j],
-                                 impl_->axis_a[j], impl_->principal0);
+  const JointPose p = impl_->joint_pose(joints_[j], j);
   return p.axis.dot(p.vb - p.va);
 }
 
@@ -250,8 +246,7 @@ void RigidBodies::drift(double dt) {
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     const JointSpec& js = joints_[j];
     if (js.kind != JointKind::kPrismatic) continue;
-    const JointPose p =
-        joint_pose(*this, js, m.anchor_a[j], m.anchor_b[j], m.axis_a[j], m.principal0);
+    const JointPose p = m.joint_pose(js, j);
     const double s = p.axis.dot(p.pb - p.pa);
     if (s >= js.lower && s <= js.upper) continue;
     const double limit = s < js.lower ? js.lower : js.upper;
@@ -287,8 +282,7 @@ void RigidBodies::add_joint_forces(std::vector<Vec3>& force, std::vector<Vec3>& 
     if (js.kind != JointKind::kPrismatic) continue;
     const AxialForceLaw& law = js.law;
     if (law.preload == 0 && law.stiffness == 0 && law.damping == 0) continue;
-    const JointPose p = joint_pose(*this, js, impl_->anchor_a[j], impl_->anchor_b[j],
-                                   impl_->axis_a[j], impl_->principal0);
+    const JointPose p = impl_->joint_pose(js, j);
     const double s = p.axis.dot(p.pb - p.pa), rate = p.axis.dot(p.vb - p.va);
     const Vec3 f = (law.preload - law.stiffness * s - law.damping * rate) * p.axis;
     force[js.body_b] += f;

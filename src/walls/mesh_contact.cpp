@@ -137,16 +137,33 @@ Closest closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const V
   return {Vec3::Zero(), 0, Feature::kFace, 0};  // interior: the caller projects on the plane
 }
 
+// Closest point of mesh triangle t to x. A face point is the projection on the triangle's plane,
+// as for an analytic plane; `plane_side` gets the signed distance (x - p).n (faces only) and
+// `distance` the unsigned one.
+Closest closest_on_mesh_triangle(const MeshGeometry& g, std::uint32_t t, const Vec3& x,
+                                 double& plane_side) {
+  const auto& v = g.mesh.vertices;
+  const auto& tri = g.mesh.triangles[t];
+  Closest q = closest_on_triangle(x, v[tri[0]], v[tri[1]], v[tri[2]]);
+  if (q.feature == Feature::kFace) {
+    const Vec3& nf = g.normal[t];
+    plane_side = (x - v[tri[0]]).dot(nf);
+    q.point = x - plane_side * nf;
+    q.distance = std::abs(plane_side);
+  } else {
+    q.distance = (q.point - x).norm();
+  }
+  return q;
+}
+
 }  // namespace
 
 MeshContactPoint mesh_closest_point(const MeshGeometry& g, const Vec3& x) {
   MeshContactPoint best{x, Vec3::UnitZ(), std::numeric_limits<double>::infinity()};
-  const auto& v = g.mesh.vertices;
-  for (std::size_t t = 0; t < g.mesh.triangles.size(); ++t) {
-    const auto& tri = g.mesh.triangles[t];
-    Closest q = closest_on_triangle(x, v[tri[0]], v[tri[1]], v[tri[2]]);
-    if (q.feature == Feature::kFace) q.point = x - (x - v[tri[0]]).dot(g.normal[t]) * g.normal[t];
-    const double d = (q.point - x).norm();
+  for (std::uint32_t t = 0; t < g.mesh.triangles.size(); ++t) {
+    double side = 0;
+    const Closest q = closest_on_mesh_triangle(g, t, x, side);
+    const double d = q.distance;
     if (d < best.distance) {
       best.point = q.point;
       best.distance = d;
@@ -180,26 +197,19 @@ int mesh_contacts(const MeshGeometry& g, const Vec3& x, double r, const std::uin
     heap.resize(n);
     res = heap.data();
   }
-  const auto& v = g.mesh.vertices;
   double crossed_s = std::numeric_limits<double>::infinity();  // nearest face seen from behind
   std::size_t crossed = n;
   for (std::size_t c = 0; c < n; ++c) {
-    const auto& tri = g.mesh.triangles[cand[c]];
-    Closest q = closest_on_triangle(x, v[tri[0]], v[tri[1]], v[tri[2]]);
-    if (q.feature == Feature::kFace) {
-      // signed distance to the plane, as for an analytic plane
-      const Vec3& nf = g.normal[cand[c]];
-      const double s = (x - v[tri[0]]).dot(nf);
-      q.point = x - s * nf;
-      // a one-sided mesh is touched from the grains' side only; from behind, the result only
-      // serves as a crossing (below)
-      q.distance = (g.grain_side * s < 0) ? std::numeric_limits<double>::infinity() : std::abs(s);
-      if (g.grain_side * s < 0 && std::abs(s) < std::abs(crossed_s)) {
+    double s = 0;
+    Closest q = closest_on_mesh_triangle(g, cand[c], x, s);
+    // a one-sided mesh is touched from the grains' side only; from behind, a face result only
+    // serves as a crossing (below)
+    if (q.feature == Feature::kFace && g.grain_side * s < 0) {
+      q.distance = std::numeric_limits<double>::infinity();
+      if (std::abs(s) < std::abs(crossed_s)) {
         crossed_s = s;
         crossed = c;
       }
-    } else {
-      q.distance = (q.point - x).norm();
     }
     res[c] = q;
   }
