@@ -52,7 +52,7 @@ REGOLITH_FLATTEN PassStats pair_rows(Particles& p, NeighbourList& list, const Pa
       const double reach = rsum + ctx.pair_gap_reach + ctx.bond_reach;
       ContactHistory& h = list.history[k];
       if (dist2 >= reach * reach) {
-        h = ContactHistory{};
+        if (h.begun()) h = ContactHistory{};  // (an entry never touched is all default)
         continue;
       }
       const double dist = std::sqrt(dist2);
@@ -71,7 +71,7 @@ REGOLITH_FLATTEN PassStats pair_rows(Particles& p, NeighbourList& list, const Pa
       c.hertz_radius = ri * r[j] / rsum;
       const ContactResult res = contact_kernel<Law>(row_params[p.material[j]], c, h, ctx.dt);
       if (!res.touching) {
-        h = ContactHistory{};
+        if (h.begun()) h = ContactHistory{};
         continue;
       }
       const Vec3 nxf = c.normal.cross(res.force);
