@@ -42,4 +42,7 @@ int command_export_bed(const ExportOptions& o);
 // Prints the registered contact sub-models as a Markdown table (sub_model_table()).
 int command_models();
 
+// Prints the registered recorders as a Markdown table (output_table()).
+int command_outputs();
+
 }  // namespace regolith

@@ -99,6 +99,9 @@ int main(int argc, char** argv) {
 
   auto* models_cmd = app.add_subcommand(
       "models", "list the contact sub-models and the material keys each reads (Markdown)");
+  auto* outputs_cmd = app.add_subcommand(
+      "outputs",
+      "list every recorded output quantity with its unit, shape and sampling (Markdown)");
 
   // CLI11's own refusals (a scenario file that does not exist, an unknown option) are bad input
   // like any InputError: exit code 2 (docs/scenarios.md), not CLI11's codes (105 for a missing
@@ -114,6 +117,7 @@ int main(int argc, char** argv) {
     if (*bench_cmd) return regolith::command_bench(bench);
     if (*exp_cmd) return regolith::command_export_bed(exp);
     if (*models_cmd) return regolith::command_models();
+    if (*outputs_cmd) return regolith::command_outputs();
   } catch (const regolith::InstabilityError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 3;

@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
-#include <limits>
 #include <sstream>
 
 #include "app/commands.hpp"
@@ -14,43 +13,13 @@
 #include "io/checkpoint.hpp"
 #include "io/run_output.hpp"
 #include "io/scenario.hpp"
+#include "sim/recorders.hpp"
 #include "sim/setup.hpp"
 #include "walls/mesh_contact.hpp"
 
 namespace regolith {
 
 namespace {
-
-// Penetration of a named grain (an impactor) or body below the undisturbed bed surface.
-struct PenetrationProbe {
-  std::string name;
-  std::size_t slot = 0;  // grain slot, or
-  int body = -1;         // dynamic body
-  double surface_z = 0;  // m, mean top of the 10 highest bed grains in the column under it
-};
-
-// Lowest point (m) of a body's walls: spheres and meshes exactly, other shapes bounded.
-double lowest_point(const Simulation& sim, int body) {
-  double z = std::numeric_limits<double>::infinity();
-  for (const Wall& w : sim.walls) {
-    if (w.body != body) continue;
-    if (w.shape == WallShape::kMesh) {
-      for (const Vec3& v : w.mesh->mesh.vertices) z = std::min(z, (w.origin + w.frame * v).z());
-    } else if (w.shape == WallShape::kSphereShell) {
-      z = std::min(z, w.origin.z() - w.shell_radius);
-    } else {
-      z = std::min(z, w.origin.z() - w.extent());
-    }
-  }
-  return z;
-}
-
-double penetration(const Simulation& sim, const PenetrationProbe& p) {
-  const Particles& g = sim.grains;
-  const double low =
-      p.body >= 0 ? lowest_point(sim, p.body) : g.position[p.slot].z() - g.radius[p.slot];
-  return p.surface_z - low;
-}
 
 PenetrationProbe make_probe(const ProbeSpec& spec, const Scenario& s, const Setup& setup) {
   const Simulation& sim = *setup.sim;
@@ -87,119 +56,6 @@ PenetrationProbe make_probe(const ProbeSpec& spec, const Scenario& s, const Setu
   const std::size_t n = std::min<std::size_t>(10, tops.size());
   for (std::size_t i = 0; i < n; ++i) probe.surface_z += tops[i] / n;
   return probe;
-}
-
-// One time-series quantity: its column (name, unit, width, meaning) and how it is sampled,
-// registered together so that the HDF5 and CSV columns and the rows cannot drift apart. A new
-// output quantity (a joint branch, an IMU channel) is one more recorder here.
-struct Recorder {
-  TimeSeriesColumn column;
-  std::function<void(double*)> sample;  // writes column.width values
-};
-
-std::vector<Recorder> recorders_for(const Simulation& sim,
-                                    const std::vector<PenetrationProbe>& probes) {
-  std::vector<Recorder> r;
-  auto add = [&](std::string name, const char* unit, int width, const char* meaning,
-                 std::function<void(double*)> sample) {
-    r.push_back({{std::move(name), unit, width, meaning}, std::move(sample)});
-  };
-  auto vec = [](const std::function<Vec3()>& f) {
-    return [f](double* out) {
-      const Vec3 v = f();
-      out[0] = v.x();
-      out[1] = v.y();
-      out[2] = v.z();
-    };
-  };
-  const StepDiagnostics& d = sim.diagnostics();
-  add("kinetic_energy", "J", 1,
-      "translational + rotational kinetic energy of the grains and bodies",
-      [&](double* o) { o[0] = sim.kinetic_energy(); });
-  add("max_overlap_ratio", "1", 1, "largest overlap / smaller radius over all contacts",
-      [&](double* o) { o[0] = d.max_overlap_ratio; });
-  add("contacts", "1", 1, "grain-grain contacts", [&](double* o) { o[0] = double(d.contacts); });
-  add("wall_contacts", "1", 1, "grain-wall contacts",
-      [&](double* o) { o[0] = double(d.wall_contacts); });
-  for (std::size_t w = 0; w < sim.walls.size(); ++w) {
-    const std::string& n = sim.walls[w].name;
-    add("wall_force/" + n, "N", 3, "force of the grains on the wall",
-        vec([&, w] { return d.wall_force[w]; }));
-    add("wall_torque/" + n, "N m", 3, "torque of the grains about the wall origin",
-        vec([&, w] { return d.wall_torque[w]; }));
-  }
-  if (const RigidBodies* rb = sim.bodies()) {
-    for (std::size_t b = 0; b < rb->size(); ++b) {
-      const BodySpec& spec = rb->spec(b);
-      const std::string& n = spec.name;
-      add("body_position/" + n, "m", 3, "centre of mass of the body",
-          vec([rb, b] { return rb->com(b); }));
-      add("body_orientation/" + n, "1", 4,
-          "rotation of the body since t = 0, unit quaternion (w, x, y, z)", [rb, b](double* o) {
-            const Eigen::Quaterniond q(rb->rotation(b));
-            o[0] = q.w();
-            o[1] = q.x();
-            o[2] = q.y();
-            o[3] = q.z();
-          });
-      add("body_velocity/" + n, "m/s", 3, "velocity of the centre of mass",
-          vec([rb, b] { return rb->velocity(b); }));
-      add("body_spin/" + n, "rad/s", 3, "angular velocity of the body",
-          vec([rb, b] { return rb->spin(b); }));
-      add("body_contact_force/" + n, "N", 3, "force of the grains on the body",
-          vec([&, b] { return d.body_force[b]; }));
-      add("body_contact_torque/" + n, "N m", 3,
-          "torque of the grains on the body about its centre of mass",
-          vec([&, b] { return d.body_torque[b]; }));
-      add("body_contact_acceleration/" + n, "m/s^2", 3,
-          "contact force / mass: the acceleration the grains give the body, without gravity "
-          "(what an accelerometer at the centre of mass measures, less joints)",
-          vec([&, b] { return Vec3(d.body_force[b] / spec.mass); }));
-      if (!rb->joints().empty())
-        add("body_joint_force/" + n, "N", 3, "force of the joints' force laws", vec([&, b] {
-              return Vec3(sim.body_force()[b] - d.body_force[b] -
-                          (spec.gravity ? Vec3(spec.mass * sim.settings().gravity) : Vec3::Zero()));
-            }));
-    }
-    for (std::size_t j = 0; j < rb->joints().size(); ++j)
-      if (rb->joints()[j].kind == JointKind::kPrismatic)
-        add("joint_extension/" + rb->joints()[j].name, "m", 1,
-            "extension of the prismatic joint from its initial configuration",
-            [rb, j](double* o) { o[0] = rb->extension(j); });
-  }
-  const Particles& p = sim.grains;
-  for (const PenetrationProbe& pr : probes) {
-    add("penetration_depth/" + pr.name, "m", 1,
-        "depth of the lowest point below the undisturbed bed surface",
-        [&sim, &pr](double* o) { o[0] = penetration(sim, pr); });
-    if (pr.body >= 0) continue;  // a body's motion is in the body_ columns
-    const std::size_t i = pr.slot;
-    add("probe_position/" + pr.name, "m", 3, "centre of the grain",
-        vec([&p, i] { return p.position[i]; }));
-    add("probe_velocity/" + pr.name, "m/s", 3, "velocity of the grain",
-        vec([&p, i] { return p.velocity[i]; }));
-    add("probe_contact_force/" + pr.name, "N", 3, "contact force on the grain (no gravity)",
-        vec([&p, &sim, i] { return Vec3(p.force[i] - p.mass[i] * sim.settings().gravity); }));
-  }
-  return r;
-}
-
-std::vector<TimeSeriesColumn> columns_of(const std::vector<Recorder>& recorders) {
-  std::vector<TimeSeriesColumn> c;
-  for (const Recorder& r : recorders) c.push_back(r.column);
-  return c;
-}
-
-std::vector<double> row_of(const std::vector<Recorder>& recorders) {
-  std::size_t width = 0;
-  for (const Recorder& r : recorders) width += std::size_t(r.column.width);
-  std::vector<double> row(width);
-  double* out = row.data();
-  for (const Recorder& r : recorders) {
-    r.sample(out);
-    out += r.column.width;
-  }
-  return row;
 }
 
 std::vector<OutputMesh> meshes_for(const Simulation& sim) {
@@ -307,9 +163,9 @@ int command_run(const RunOptions& o) {
   std::vector<std::string> material_names;
   for (const Material& m : s.materials) material_names.push_back(m.name);
   const std::vector<std::string> recorded_bodies = contact_bodies(s);
-  const std::vector<Recorder> recorders = recorders_for(sim, probes);
-  RunOutput out(o.out_dir, stem, header.str(), material_names, sim.grains, columns_of(recorders),
-                meshes_for(sim), recorded_bodies);
+  const TimeSeries series(sim, std::move(probes));
+  RunOutput out(o.out_dir, stem, header.str(), material_names, sim.grains, grain_fields(),
+                series.columns(), meshes_for(sim), recorded_bodies);
 
   const double dt = sim.settings().dt;
   const std::int64_t total_steps = std::llround(s.duration / dt);
@@ -325,7 +181,7 @@ int command_run(const RunOptions& o) {
   };
   auto emit = [&](std::int64_t k) {
     ScopedStage st(sim.profile(), Stage::kOutput);
-    if (k % row_every == 0) out.append_row(sim.time(), k, row_of(recorders));
+    if (k % row_every == 0) out.append_row(sim.time(), k, series.row());
     if (k % snap_every == 0) {
       out.write_snapshot(sim.time(), k, sim.grains, mesh_vertices(sim));
       if (record_contacts && k > 0) out.write_contacts(sim.time(), k, body_contacts(sim));
@@ -356,8 +212,7 @@ int command_run(const RunOptions& o) {
     out.write_snapshot(sim.time(), sim.step_index(), sim.grains, mesh_vertices(sim));
     if (record_contacts) out.write_contacts(sim.time(), sim.step_index(), body_contacts(sim));
   }
-  if (sim.step_index() % row_every != 0)
-    out.append_row(sim.time(), sim.step_index(), row_of(recorders));
+  if (sim.step_index() % row_every != 0) out.append_row(sim.time(), sim.step_index(), series.row());
   write_checkpoint(ckpt_path, sim.checkpoint(s.resolved_toml));
   out.flush();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -371,7 +226,7 @@ int command_run(const RunOptions& o) {
                 << ", " << x.z() << ") m moving at |v| = " << v.norm() << " m/s, spinning at "
                 << rb->spin(b).norm() << " rad/s\n";
     }
-  for (const auto& p : probes) {
+  for (const auto& p : series.probes()) {
     std::cerr << "regolith: final penetration depth of '" << p.name << "' = " << penetration(sim, p)
               << " m\n";
   }

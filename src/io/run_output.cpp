@@ -39,8 +39,8 @@ using hdf5::Hid;
 using hdf5::QuietHdf5Errors;
 using hdf5::string_type;
 
-// Position, velocity and spin are written straight from std::vector<Vec3>: that needs three
-// packed doubles per element, no padding.
+// Vector fields (position, velocity, spin) are written straight from std::vector<Vec3>: that
+// needs three packed doubles per element, no padding.
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
 
 // Rows buffered before they are written to HDF5 even without a snapshot or flush().
@@ -100,6 +100,70 @@ std::string xml_escape(std::string_view s) {
   return out;
 }
 
+hid_t stored_type(NumberType t) {
+  switch (t) {
+    case NumberType::kInt64:
+      return H5T_STD_I64LE;
+    case NumberType::kUInt16:
+      return H5T_STD_U16LE;
+    case NumberType::kFloat64:
+      break;
+  }
+  return H5T_IEEE_F64LE;
+}
+
+hid_t native_type(NumberType t) {
+  switch (t) {
+    case NumberType::kInt64:
+      return H5T_NATIVE_INT64;
+    case NumberType::kUInt16:
+      return H5T_NATIVE_UINT16;
+    case NumberType::kFloat64:
+      break;
+  }
+  return H5T_NATIVE_DOUBLE;
+}
+
+// XDMF's NumberType and Precision (bytes) of a stored type.
+std::pair<const char*, const char*> xdmf_type(NumberType t) {
+  switch (t) {
+    case NumberType::kInt64:
+      return {"Int", "8"};
+    case NumberType::kUInt16:
+      return {"UInt", "2"};
+    case NumberType::kFloat64:
+      break;
+  }
+  return {"Float", "8"};
+}
+
+// Grain fields become /grains/NAME or /snapshots/NAME: plain names, once each, and the sampled
+// `position` the XDMF geometry needs.
+void validate_fields(const std::vector<GrainField>& fields) {
+  std::set<std::string> names;
+  bool geometry = false;
+  for (const GrainField& f : fields) {
+    auto bad = [&](const std::string& why) {
+      throw std::invalid_argument("RunOutput: grain field '" + f.name + "': " + why);
+    };
+    if (f.width != 1 && f.width != 3) bad("width must be 1 or 3, got " + std::to_string(f.width));
+    if (f.name.empty() || f.name.find_first_of("/:") != std::string::npos || f.name == "." ||
+        f.name == "..")
+      bad("a field name must be non-empty and hold no '/' or ':'");
+    if (f.every_snapshot && (f.name == "time" || f.name == "step" || f.name == "mesh_vertices"))
+      bad("name reserved in /snapshots");
+    if (f.view == nullptr) bad("no values");
+    if (!names.insert(f.name).second) bad("duplicate name");
+    if (f.name == "position") {
+      if (!f.every_snapshot || f.width != 3 || f.type != NumberType::kFloat64)
+        bad("the grains' geometry must be sampled with every snapshot, 3 float64 a grain");
+      geometry = true;
+    }
+  }
+  if (!geometry)
+    throw std::invalid_argument("RunOutput: no grain field 'position' (the XDMF geometry)");
+}
+
 // Column names become HDF5 paths below /timeseries ("wall_force/floor" -> group wall_force,
 // dataset floor); reject what cannot be one or would clash with another column.
 void validate_columns(const std::vector<TimeSeriesColumn>& columns) {
@@ -142,9 +206,11 @@ struct RunOutput::Impl : hdf5::CheckedWriter {
   std::vector<TimeSeriesColumn> columns;
   std::size_t row_width = 0;  // numbers per row, vectors counted as 3
   hsize_t n_grains = 0;
+  std::vector<GrainField> fields;
 
   Hid file;
-  Hid snap_time, snap_step, snap_position, snap_velocity, snap_spin;
+  Hid snap_time, snap_step;
+  std::vector<Hid> snap_fields;  // same order as `fields`; empty for the constant ones
   std::vector<OutputMesh> meshes;
   std::vector<Hid> snap_mesh_vertices;  // (snapshot, vertex, xyz) per mesh
   bool contacts_on = false;
@@ -299,31 +365,40 @@ struct RunOutput::Impl : hdf5::CheckedWriter {
     x += "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n";
     x += "  <Domain>\n";
     x += "    <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    auto node_attribute = [&](const char* name, const char* type, const std::string& data_item) {
-      x += std::string("        <Attribute Name=\"") + name + "\" AttributeType=\"" + type +
+    auto node_attribute = [&](const std::string& name, const char* type,
+                              const std::string& data_item) {
+      x += "        <Attribute Name=\"" + name + "\" AttributeType=\"" + type +
            "\" Center=\"Node\">\n";
       x += data_item;
       x += "        </Attribute>\n";
     };
-    auto constant = [&](const char* path, const char* number_type, const char* precision) {
-      return std::string("          <DataItem Dimensions=\"") + n + "\" NumberType=\"" +
-             number_type + "\" Precision=\"" + precision + "\" Format=\"HDF\">" + h5 + ":" + path +
-             "</DataItem>\n";
+    const std::string indent = "          ";
+    // a constant (N) or (N,3) field
+    auto constant = [&](const GrainField& f) {
+      const auto [type, precision] = xdmf_type(f.type);
+      return indent + "<DataItem Dimensions=\"" + n + (f.width == 3 ? " 3" : "") +
+             "\" NumberType=\"" + type + "\" Precision=\"" + precision + "\" Format=\"HDF\">" + h5 +
+             ":/grains/" + xml_escape(f.name) + "</DataItem>\n";
     };
-    // snapshot i of an (S,N,3) dataset: start (i,0,0), stride (1,1,1), count (1,N,3)
-    auto slab_of = [&](std::size_t i, const std::string& rows, const std::string& path,
-                       const char* indent) {
-      const std::string in = indent;
-      return in + "<DataItem ItemType=\"HyperSlab\" Dimensions=\"1 " + rows +
-             " 3\" Type=\"HyperSlab\">\n" + in +
-             "  <DataItem Dimensions=\"3 3\" Format=\"XML\" NumberType=\"UInt\">" +
-             std::to_string(i) + " 0 0 1 1 1 1 " + rows + " 3</DataItem>\n" + in +
-             "  <DataItem Dimensions=\"" + s + " " + rows +
-             " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + h5 + ":" + path +
+    // snapshot i of an (S,N,3) dataset: start (i,0,0), stride (1,1,1), count (1,N,3); of an
+    // (S,N) one: start (i,0), stride (1,1), count (1,N)
+    auto slab_of = [&](std::size_t i, const std::string& rows, int width, NumberType t,
+                       const std::string& path, const std::string& in) {
+      const auto [type, precision] = xdmf_type(t);
+      const std::string w = width == 3 ? " 3" : "";
+      const std::string start = width == 3 ? " 0 0 1 1 1 1 " : " 0 1 1 1 ";
+      return in + "<DataItem ItemType=\"HyperSlab\" Dimensions=\"1 " + rows + w +
+             "\" Type=\"HyperSlab\">\n" + in + "  <DataItem Dimensions=\"3 " +
+             (width == 3 ? "3" : "2") + "\" Format=\"XML\" NumberType=\"UInt\">" +
+             std::to_string(i) + start + rows + w + "</DataItem>\n" + in +
+             "  <DataItem Dimensions=\"" + s + " " + rows + w + "\" NumberType=\"" + type +
+             "\" Precision=\"" + precision + "\" Format=\"HDF\">" + h5 + ":" + path +
              "</DataItem>\n" + in + "</DataItem>\n";
     };
     for (std::size_t i = 0; i < snapshot_times.size(); ++i) {
-      auto slab = [&](const char* path, const char* indent) { return slab_of(i, n, path, indent); };
+      auto slab = [&](const GrainField& f) {
+        return slab_of(i, n, f.width, f.type, "/snapshots/" + xml_escape(f.name), indent);
+      };
       char name[32];
       std::snprintf(name, sizeof name, "snapshot_%06zu", i);
       x += std::string("      <Grid Name=\"") + name + "\" GridType=\"Uniform\">\n";
@@ -331,13 +406,13 @@ struct RunOutput::Impl : hdf5::CheckedWriter {
       x += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n +
            "\" NodesPerElement=\"1\"/>\n";
       x += "        <Geometry GeometryType=\"XYZ\">\n";
-      x += slab("/snapshots/position", "          ");
+      for (const GrainField& f : fields)
+        if (f.name == "position") x += slab(f);
       x += "        </Geometry>\n";
-      node_attribute("radius", "Scalar", constant("/grains/radius", "Float", "8"));
-      node_attribute("material", "Scalar", constant("/grains/material", "UInt", "2"));
-      node_attribute("id", "Scalar", constant("/grains/id", "Int", "8"));
-      node_attribute("velocity", "Vector", slab("/snapshots/velocity", "          "));
-      node_attribute("spin", "Vector", slab("/snapshots/spin", "          "));
+      for (const GrainField& f : fields)
+        if (f.name != "position")
+          node_attribute(xml_escape(f.name), f.width == 3 ? "Vector" : "Scalar",
+                         f.every_snapshot ? slab(f) : constant(f));
       x += "      </Grid>\n";
     }
     x += "    </Grid>\n";
@@ -356,7 +431,7 @@ struct RunOutput::Impl : hdf5::CheckedWriter {
              "</DataItem>\n";
         x += "        </Topology>\n";
         x += "        <Geometry GeometryType=\"XYZ\">\n";
-        x += slab_of(i, nv, "/snapshots/mesh_vertices/" + name, "          ");
+        x += slab_of(i, nv, 3, NumberType::kFloat64, "/snapshots/mesh_vertices/" + name, indent);
         x += "        </Geometry>\n";
         x += "      </Grid>\n";
       }
@@ -388,17 +463,19 @@ struct RunOutput::Impl : hdf5::CheckedWriter {
 RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
                      const std::string& resolved_scenario_toml,
                      const std::vector<std::string>& material_names, const Particles& grains,
-                     std::vector<TimeSeriesColumn> columns, std::vector<OutputMesh> meshes,
-                     std::vector<std::string> contact_bodies)
+                     std::vector<GrainField> fields, std::vector<TimeSeriesColumn> columns,
+                     std::vector<OutputMesh> meshes, std::vector<std::string> contact_bodies)
     : impl_(std::make_unique<Impl>()) {
   // ':' separates file and dataset in the XDMF file's HDF references.
   if (stem.empty() || stem.find_first_of("/:") != std::string::npos)
     throw std::invalid_argument("RunOutput: output stem '" + stem +
                                 "' must be non-empty and hold no '/' or ':'");
+  validate_fields(fields);
   const std::size_t n = grains.size();
-  if (grains.position.size() != n || grains.velocity.size() != n || grains.spin.size() != n ||
-      grains.material.size() != n || grains.id.size() != n)
-    throw std::invalid_argument("RunOutput: the grains' arrays differ in length");
+  for (const GrainField& f : fields)
+    if (f.view(grains).grains != n)
+      throw std::invalid_argument("RunOutput: the grains' arrays differ in length (" + f.name +
+                                  ")");
   validate_columns(columns);
 
   Impl& o = *impl_;
@@ -412,6 +489,7 @@ RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
   o.xdmf_path = dir / (stem + ".xdmf");
   o.csv_path = dir / (stem + "_timeseries.csv");
   o.columns = std::move(columns);
+  o.fields = std::move(fields);
   o.n_grains = n;
   for (const auto& c : o.columns) o.row_width += std::size_t(c.width);
   o.pending_values.resize(o.columns.size());
@@ -441,35 +519,34 @@ RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
   o.write_names(o.file, "materials", material_names,
                 "material names; /grains/material indexes this list");
 
-  {  // constant per-grain fields
+  {  // constant per-grain fields, written now
     Hid g = o.checked(H5Gcreate2(o.file, "grains", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                       "create group /grains");
-    const hsize_t dims[1] = {n};
-    o.write_fixed(g, "id", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, dims, grains.id.data(), "1",
-                  "user-visible grain id, by slot");
-    o.write_fixed(g, "radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, dims, grains.radius.data(),
-                  "m", "grain radius, by slot");
-    o.write_fixed(g, "material", H5T_STD_U16LE, H5T_NATIVE_UINT16, 1, dims, grains.material.data(),
-                  "1", "index into /materials, by slot");
+    for (const GrainField& f : o.fields) {
+      if (f.every_snapshot) continue;
+      const hsize_t dims[2] = {n, 3};
+      o.write_fixed(g, f.name.c_str(), stored_type(f.type), native_type(f.type),
+                    f.width == 3 ? 2 : 1, dims, f.view(grains).data, f.unit,
+                    f.description + (f.width == 3 ? ", (slot, xyz)" : ", by slot"));
+    }
   }
 
   {  // snapshots: one chunk per snapshot, so writing a snapshot touches one chunk per dataset
     Hid g = o.checked(H5Gcreate2(o.file, "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                       H5Gclose, "create group /snapshots");
-    const hsize_t tail[2] = {n, 3};
     o.snap_time = o.create_extensible(g, "time", H5T_IEEE_F64LE, 1, nullptr, 64, 0, H5P_DEFAULT,
                                       "s", "simulated time of each snapshot");
     o.snap_step = o.create_extensible(g, "step", H5T_STD_I64LE, 1, nullptr, 64, 0, H5P_DEFAULT, "1",
                                       "step number of each snapshot");
-    o.snap_position =
-        o.create_extensible(g, "position", H5T_IEEE_F64LE, 3, tail, 1, kSnapshotGzipLevel,
-                            H5P_DEFAULT, "m", "grain centre, (snapshot, slot, xyz)");
-    o.snap_velocity =
-        o.create_extensible(g, "velocity", H5T_IEEE_F64LE, 3, tail, 1, kSnapshotGzipLevel,
-                            H5P_DEFAULT, "m/s", "grain velocity, (snapshot, slot, xyz)");
-    o.snap_spin =
-        o.create_extensible(g, "spin", H5T_IEEE_F64LE, 3, tail, 1, kSnapshotGzipLevel, H5P_DEFAULT,
-                            "rad/s", "grain angular velocity, (snapshot, slot, xyz)");
+    for (const GrainField& f : o.fields) {
+      o.snap_fields.emplace_back();
+      if (!f.every_snapshot) continue;
+      const hsize_t tail[2] = {n, 3};
+      o.snap_fields.back() = o.create_extensible(
+          g, f.name, stored_type(f.type), f.width == 3 ? 3 : 2, tail, 1, kSnapshotGzipLevel,
+          H5P_DEFAULT, f.unit,
+          f.description + (f.width == 3 ? ", (snapshot, slot, xyz)" : ", (snapshot, slot)"));
+    }
   }
 
   o.meshes = std::move(meshes);
@@ -565,9 +642,7 @@ RunOutput::~RunOutput() {
   Impl& o = *impl_;
   o.snap_time.reset();
   o.snap_step.reset();
-  o.snap_position.reset();
-  o.snap_velocity.reset();
-  o.snap_spin.reset();
+  o.snap_fields.clear();
   o.snap_mesh_vertices.clear();
   for (Hid* h : {&o.c_time, &o.c_step, &o.c_body, &o.c_grain, &o.c_point, &o.c_normal, &o.c_force,
                  &o.c_overlap})
@@ -624,17 +699,21 @@ void RunOutput::write_snapshot(double time_s, std::int64_t step, const Particles
       throw std::invalid_argument("RunOutput::write_snapshot: mesh '" + o.meshes[m].name +
                                   "' has " + std::to_string(o.meshes[m].vertex_count) +
                                   " vertices, given " + std::to_string(mesh_vertices[m].size()));
-  if (grains.position.size() != o.n_grains || grains.velocity.size() != o.n_grains ||
-      grains.spin.size() != o.n_grains)
-    throw std::invalid_argument("RunOutput::write_snapshot: " + std::to_string(grains.size()) +
-                                " grains, the run file holds " + std::to_string(o.n_grains));
+  std::vector<FieldView> views;
+  for (const GrainField& f : o.fields) {
+    views.push_back(f.every_snapshot ? f.view(grains) : FieldView{});
+    if (f.every_snapshot && views.back().grains != o.n_grains)
+      throw std::invalid_argument(
+          "RunOutput::write_snapshot: " + std::to_string(views.back().grains) + " grains in " +
+          f.name + ", the run file holds " + std::to_string(o.n_grains));
+  }
   QuietHdf5Errors quiet;
   const hsize_t s = o.snapshot_times.size();
-  o.append(o.snap_position, 3, s, 1, H5T_NATIVE_DOUBLE, grains.position.data(),
-           "/snapshots/position");
-  o.append(o.snap_velocity, 3, s, 1, H5T_NATIVE_DOUBLE, grains.velocity.data(),
-           "/snapshots/velocity");
-  o.append(o.snap_spin, 3, s, 1, H5T_NATIVE_DOUBLE, grains.spin.data(), "/snapshots/spin");
+  for (std::size_t k = 0; k < o.fields.size(); ++k)
+    if (o.fields[k].every_snapshot)
+      o.append(o.snap_fields[k], o.fields[k].width == 3 ? 3 : 2, s, 1,
+               native_type(o.fields[k].type), views[k].data,
+               ("/snapshots/" + o.fields[k].name).c_str());
   for (std::size_t m = 0; m < o.meshes.size(); ++m)
     o.append(o.snap_mesh_vertices[m], 3, s, 1, H5T_NATIVE_DOUBLE, mesh_vertices[m].data(),
              o.meshes[m].name.c_str());

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -15,6 +16,30 @@
 #include "granular/particles.hpp"
 
 namespace regolith {
+
+// How the numbers of a dataset are stored.
+enum class NumberType { kFloat64, kInt64, kUInt16 };
+
+// The values of one per-grain field: `grains` groups of `width` packed numbers of its type.
+struct FieldView {
+  const void* data = nullptr;
+  std::size_t grains = 0;
+};
+
+// One per-grain field of the run file. A constant field is written once, when the file is
+// created, as /grains/NAME, (N) or (N,3); a sampled one with every snapshot, as /snapshots/NAME,
+// (S,N) or (S,N,3). The XDMF file shows each as an attribute of the grains, except the sampled
+// field `position`, which is their geometry and must be there. The fields of a run are the
+// grain recorders of src/sim/recorders.cpp (`grain_fields()`).
+struct GrainField {
+  std::string name;  // e.g. "radius", "position"
+  std::string unit;  // e.g. "m"
+  int width = 1;     // 1 or 3
+  NumberType type = NumberType::kFloat64;
+  bool every_snapshot = false;
+  std::string description;                        // one line, stored as an attribute
+  FieldView (*view)(const Particles&) = nullptr;  // the field's values in a set of grains
+};
 
 // One column of the time series: a scalar (width 1), a vector (width 3) or a quaternion
 // (width 4: w, x, y, z).
@@ -46,19 +71,19 @@ struct OutputContact {
 class RunOutput {
  public:
   // Creates DIR (if needed), DIR/STEM.h5, DIR/STEM.xdmf and DIR/STEM_timeseries.csv.
-  // The grains' constant fields (id, radius, material) are taken from `grains` now; every later
-  // snapshot must have the same number of grains.
+  // The constant fields among `fields` are taken from `grains` now; every later snapshot must
+  // have the same number of grains.
   RunOutput(const std::filesystem::path& dir, const std::string& stem,
             const std::string& resolved_scenario_toml,
             const std::vector<std::string>& material_names, const Particles& grains,
-            std::vector<TimeSeriesColumn> columns, std::vector<OutputMesh> meshes = {},
-            std::vector<std::string> contact_bodies = {});
+            std::vector<GrainField> fields, std::vector<TimeSeriesColumn> columns,
+            std::vector<OutputMesh> meshes = {}, std::vector<std::string> contact_bodies = {});
   ~RunOutput();
   RunOutput(const RunOutput&) = delete;
   RunOutput& operator=(const RunOutput&) = delete;
 
-  // Appends a snapshot (position, velocity, spin of every grain; the vertices of every mesh, in
-  // the order given to the constructor, in world coordinates) and flushes the file.
+  // Appends a snapshot (the sampled fields of every grain; the vertices of every mesh, in the
+  // order given to the constructor, in world coordinates) and flushes the file.
   void write_snapshot(double time_s, std::int64_t step, const Particles& grains,
                       const std::vector<std::vector<Vec3>>& mesh_vertices = {});
   // Appends the contacts of one step to /contacts (only if the constructor was given

@@ -20,6 +20,7 @@
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_output.hpp"
+#include "sim/recorders.hpp"
 
 namespace regolith {
 namespace {
@@ -199,7 +200,8 @@ TEST_F(IoTest, RunFileHoldsExactlyWhatWasWritten) {
   const Particles initial = p;
   Written w;
   {
-    RunOutput out(dir_ / "out", "run", kToml, {"basalt", "glass_beads"}, p, kColumns);
+    RunOutput out(dir_ / "out", "run", kToml, {"basalt", "glass_beads"}, p, grain_fields(),
+                  kColumns);
     EXPECT_EQ(out.h5_path(), dir_ / "out" / "run.h5");
     write_run(out, p, 3, w);
     // A row after the last snapshot reaches the files on close.
@@ -278,7 +280,7 @@ TEST_F(IoTest, XdmfNamesEverySnapshotAndTheH5File) {
   Particles p = some_grains();
   Written w;
   {
-    RunOutput out(dir_, "run", kToml, {"basalt"}, p, kColumns);
+    RunOutput out(dir_, "run", kToml, {"basalt"}, p, grain_fields(), kColumns);
     write_run(out, p, 3, w);
     const std::string xdmf = slurp(out.xdmf_path());
     EXPECT_EQ(count_of(xdmf, "GridType=\"Uniform\""), 3u);
@@ -302,7 +304,7 @@ TEST_F(IoTest, CsvHasHeaderAndOneLinePerRow) {
   Particles p = some_grains();
   Written w;
   {
-    RunOutput out(dir_, "run", kToml, {"basalt"}, p, kColumns);
+    RunOutput out(dir_, "run", kToml, {"basalt"}, p, grain_fields(), kColumns);
     write_run(out, p, 3, w);
     // Rows up to the last snapshot are in the file while the run goes on.
     EXPECT_EQ(lines_of(slurp(out.csv_path())).size(), 1 + w.rows.size());
@@ -331,7 +333,7 @@ TEST_F(IoTest, KilledRunLeavesReadableFiles) {
     try {
       Particles p = some_grains();
       Written w;
-      auto* out = new RunOutput(dir_, "run", kToml, {"basalt"}, p, kColumns);
+      auto* out = new RunOutput(dir_, "run", kToml, {"basalt"}, p, grain_fields(), kColumns);
       write_run(*out, p, 2, w);
       out->append_row(5.0, 5000, {1, 2, 3, 4, 5});  // never flushed
     } catch (...) {
@@ -362,7 +364,7 @@ TEST_F(IoTest, KilledRunLeavesReadableFiles) {
 
 TEST_F(IoTest, RunOutputRefusesMisuse) {
   Particles p = some_grains();
-  RunOutput out(dir_, "run", kToml, {"basalt"}, p, kColumns);
+  RunOutput out(dir_, "run", kToml, {"basalt"}, p, grain_fields(), kColumns);
   EXPECT_THROW(out.append_row(0, 0, {1, 2, 3}), std::invalid_argument);
   Particles fewer = some_grains();
   fewer.position.pop_back();
@@ -374,21 +376,72 @@ TEST_F(IoTest, RunOutputRefusesMisuse) {
     return c;
   };
   const Particles g = some_grains();
-  EXPECT_THROW(RunOutput(dir_, "a", "", {}, g, columns_with({{"wall_force", "N", 1, ""}})),
+  EXPECT_THROW(
+      RunOutput(dir_, "a", "", {}, g, grain_fields(), columns_with({{"wall_force", "N", 1, ""}})),
+      std::invalid_argument);
+  EXPECT_THROW(
+      RunOutput(dir_, "b", "", {}, g, grain_fields(), columns_with({{"time", "s", 1, ""}})),
+      std::invalid_argument);
+  EXPECT_THROW(RunOutput(dir_, "c", "", {}, g, grain_fields(), columns_with({{"x//y", "", 1, ""}})),
                std::invalid_argument);
-  EXPECT_THROW(RunOutput(dir_, "b", "", {}, g, columns_with({{"time", "s", 1, ""}})),
+  EXPECT_THROW(RunOutput(dir_, "d", "", {}, g, grain_fields(), columns_with({{"v", "", 2, ""}})),
                std::invalid_argument);
-  EXPECT_THROW(RunOutput(dir_, "c", "", {}, g, columns_with({{"x//y", "", 1, ""}})),
+  EXPECT_THROW(RunOutput(dir_, "e:f", "", {}, g, grain_fields(), kColumns), std::invalid_argument);
+
+  auto fields_with = [](const std::vector<GrainField>& extra, const char* without = "") {
+    std::vector<GrainField> f;
+    for (const GrainField& x : grain_fields())
+      if (x.name != without) f.push_back(x);
+    f.insert(f.end(), extra.begin(), extra.end());
+    return f;
+  };
+  const GrainField radius = fields_with({})[1];
+  ASSERT_EQ(radius.name, "radius");
+  EXPECT_THROW(RunOutput(dir_, "g", "", {}, g, fields_with({radius}), kColumns),
+               std::invalid_argument);  // twice
+  EXPECT_THROW(RunOutput(dir_, "h", "", {}, g, fields_with({}, "position"), kColumns),
+               std::invalid_argument);  // no geometry for the XDMF file
+  GrainField slash = radius;
+  slash.name = "a/b";
+  EXPECT_THROW(RunOutput(dir_, "i", "", {}, g, fields_with({slash}), kColumns),
                std::invalid_argument);
-  EXPECT_THROW(RunOutput(dir_, "d", "", {}, g, columns_with({{"v", "", 2, ""}})),
-               std::invalid_argument);
-  EXPECT_THROW(RunOutput(dir_, "e:f", "", {}, g, kColumns), std::invalid_argument);
+}
+
+// A grain field beyond the registered ones, scalar and sampled with every snapshot: an (S,N)
+// dataset with its unit, and a scalar attribute of every XDMF grid, a hyperslab of it.
+TEST_F(IoTest, AnotherGrainFieldIsWrittenAndShown) {
+  Particles p = some_grains();
+  std::vector<GrainField> fields = grain_fields();
+  fields.push_back(
+      {"mass", "kg", 1, NumberType::kFloat64, true, "grain mass", [](const Particles& q) {
+         return FieldView{q.mass.data(), q.mass.size()};
+       }});
+  Written w;
+  {
+    RunOutput out(dir_, "run", kToml, {"basalt"}, p, fields, kColumns);
+    write_run(out, p, 3, w);
+    const std::string xdmf = slurp(out.xdmf_path());
+    EXPECT_EQ(count_of(xdmf, "Attribute Name=\"mass\" AttributeType=\"Scalar\""), 3u);
+    EXPECT_NE(xdmf.find(">2 0 1 1 1 4<"), std::string::npos);  // snapshot 2 of (3,4)
+    EXPECT_NE(xdmf.find("run.h5:/snapshots/mass"), std::string::npos);
+    EXPECT_TRUE(tags_balance(xdmf));
+  }
+  const hid_t f = H5Fopen((dir_ / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(dims_of(f, "/snapshots/mass"), (std::vector<hsize_t>{3, 4}));
+  std::vector<double> mass;
+  for (int k = 0; k < 3; ++k) mass.insert(mass.end(), p.mass.begin(), p.mass.end());
+  EXPECT_EQ(read_all<double>(f, "/snapshots/mass", H5T_NATIVE_DOUBLE), mass);
+  EXPECT_EQ(read_string_attribute(f, "/snapshots/mass", "unit"), "kg");
+  EXPECT_EQ(read_string_attribute(f, "/snapshots/mass", "description"),
+            "grain mass, (snapshot, slot)");
+  H5Fclose(f);
 }
 
 TEST_F(IoTest, RunWithoutGrainsOrColumns) {
   Particles none;
   {
-    RunOutput out(dir_, "empty", "", {}, none, {});
+    RunOutput out(dir_, "empty", "", {}, none, grain_fields(), {});
     out.append_row(0.0, 0, {});
     out.write_snapshot(0.0, 0, none);
     out.write_snapshot(1.0, 10, none);
@@ -557,7 +610,7 @@ TEST_F(IoTest, ForeignAndMissingFilesAreRefused) {
   // An HDF5 file, but a run file rather than a checkpoint.
   {
     Particles p = some_grains();
-    RunOutput out(dir_, "run", kToml, {"basalt"}, p, kColumns);
+    RunOutput out(dir_, "run", kToml, {"basalt"}, p, grain_fields(), kColumns);
   }
   msg = checkpoint_error(dir_ / "run.h5");
   EXPECT_NE(msg.find("regolith_checkpoint_version"), std::string::npos) << msg;

@@ -1,0 +1,343 @@
+// The registry of recorders (recorders.hpp): one entry per output quantity, and what follows
+// from the list — the run file's grain fields, the time-series columns of a run, the docs table.
+#include "sim/recorders.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+
+namespace regolith {
+
+namespace {
+
+// Lowest point (m) of a body's walls: spheres and meshes exactly, other shapes bounded.
+double lowest_point(const Simulation& sim, int body) {
+  double z = std::numeric_limits<double>::infinity();
+  for (const Wall& w : sim.walls) {
+    if (w.body != body) continue;
+    if (w.shape == WallShape::kMesh) {
+      for (const Vec3& v : w.mesh->mesh.vertices) z = std::min(z, (w.origin + w.frame * v).z());
+    } else if (w.shape == WallShape::kSphereShell) {
+      z = std::min(z, w.origin.z() - w.shell_radius);
+    } else {
+      z = std::min(z, w.origin.z() - w.extent());
+    }
+  }
+  return z;
+}
+
+template <class T>
+constexpr NumberType number_type_of() {
+  static_assert(std::is_same_v<T, std::int64_t> || std::is_same_v<T, std::uint16_t> ||
+                    std::is_same_v<T, double> || std::is_same_v<T, Vec3>,
+                "no stored type for this element type");
+  if constexpr (std::is_same_v<T, std::int64_t>) {
+    return NumberType::kInt64;
+  } else if constexpr (std::is_same_v<T, std::uint16_t>) {
+    return NumberType::kUInt16;
+  } else {
+    return NumberType::kFloat64;
+  }
+}
+
+// A per-grain field: one array of Particles, `member`; its shape and stored type follow from
+// the array's element type.
+template <auto member>
+Recorder grain(const char* name, const char* unit, Sampling when, const char* meaning) {
+  using T = typename std::remove_reference_t<decltype(std::declval<const Particles&>().*
+                                                      member)>::value_type;
+  return {name,
+          unit,
+          std::is_same_v<T, Vec3> ? Shape::kVector : Shape::kScalar,
+          Source::kGrains,
+          when,
+          meaning,
+          number_type_of<T>(),
+          [](const Particles& p) {
+            return FieldView{(p.*member).data(), (p.*member).size()};
+          }};
+}
+
+using Ctx = const RecordContext&;
+using Sampler = Sampled (*)(Ctx, std::size_t instance);
+
+// A time-series quantity: one column per instance of its source.
+Recorder row(const char* name, const char* unit, Shape shape, Source source, const char* meaning,
+             Sampler sample) {
+  return {name,    unit,  shape, source, Sampling::kRow, meaning, NumberType::kFloat64,
+          nullptr, sample};
+}
+
+constexpr Shape kScalar = Shape::kScalar, kVector = Shape::kVector;
+
+// The registry. Adding an output quantity is one entry here: a per-grain field names its
+// Particles array, a time-series quantity says how one instance of its source is sampled.
+std::vector<Recorder> make_registry() {
+  using S = Source;
+  const Sampling once = Sampling::kOnce, snapshot = Sampling::kSnapshot;
+  return {
+      grain<&Particles::id>("id", "1", once, "user-visible grain id"),
+      grain<&Particles::radius>("radius", "m", once, "grain radius"),
+      grain<&Particles::material>("material", "1", once, "index into /materials"),
+      grain<&Particles::position>("position", "m", snapshot, "grain centre"),
+      grain<&Particles::velocity>("velocity", "m/s", snapshot, "grain velocity"),
+      grain<&Particles::spin>("spin", "rad/s", snapshot, "grain angular velocity"),
+
+      row("kinetic_energy", "J", kScalar, S::kRun,
+          "translational + rotational kinetic energy of the grains and bodies",
+          [](Ctx c, std::size_t) -> Sampled { return c.sim.kinetic_energy(); }),
+      row("max_overlap_ratio", "1", kScalar, S::kRun,
+          "largest overlap / smaller radius over all contacts",
+          [](Ctx c, std::size_t) -> Sampled { return c.diag().max_overlap_ratio; }),
+      row("contacts", "1", kScalar, S::kRun, "grain-grain contacts",
+          [](Ctx c, std::size_t) -> Sampled { return double(c.diag().contacts); }),
+      row("wall_contacts", "1", kScalar, S::kRun, "grain-wall contacts",
+          [](Ctx c, std::size_t) -> Sampled { return double(c.diag().wall_contacts); }),
+
+      row("wall_force", "N", kVector, S::kWall, "force of the grains on the wall",
+          [](Ctx c, std::size_t w) -> Sampled { return c.diag().wall_force[w]; }),
+      row("wall_torque", "N m", kVector, S::kWall, "torque of the grains about the wall origin",
+          [](Ctx c, std::size_t w) -> Sampled { return c.diag().wall_torque[w]; }),
+
+      row("body_position", "m", kVector, S::kBody, "centre of mass of the body",
+          [](Ctx c, std::size_t b) -> Sampled { return c.bodies().com(b); }),
+      row("body_orientation", "1", Shape::kQuaternion, S::kBody,
+          "rotation of the body since t = 0, unit quaternion (w, x, y, z)",
+          [](Ctx c, std::size_t b) -> Sampled {
+            return Eigen::Quaterniond(c.bodies().rotation(b));
+          }),
+      row("body_velocity", "m/s", kVector, S::kBody, "velocity of the centre of mass",
+          [](Ctx c, std::size_t b) -> Sampled { return c.bodies().velocity(b); }),
+      row("body_spin", "rad/s", kVector, S::kBody, "angular velocity of the body",
+          [](Ctx c, std::size_t b) -> Sampled { return c.bodies().spin(b); }),
+      row("body_contact_force", "N", kVector, S::kBody, "force of the grains on the body",
+          [](Ctx c, std::size_t b) -> Sampled { return c.diag().body_force[b]; }),
+      row("body_contact_torque", "N m", kVector, S::kBody,
+          "torque of the grains on the body about its centre of mass",
+          [](Ctx c, std::size_t b) -> Sampled { return c.diag().body_torque[b]; }),
+      row("body_contact_acceleration", "m/s^2", kVector, S::kBody,
+          "contact force / mass: the acceleration the grains give the body, without gravity "
+          "(what an accelerometer at the centre of mass measures, less joints)",
+          [](Ctx c, std::size_t b) -> Sampled {
+            return Vec3(c.diag().body_force[b] / c.bodies().spec(b).mass);
+          }),
+      row("body_joint_force", "N", kVector, S::kBodyWithJoints, "force of the joints' force laws",
+          [](Ctx c, std::size_t b) -> Sampled {
+            const BodySpec& spec = c.bodies().spec(b);
+            const Vec3 gravity =
+                spec.gravity ? Vec3(spec.mass * c.sim.settings().gravity) : Vec3::Zero();
+            return Vec3(c.sim.body_force()[b] - c.diag().body_force[b] - gravity);
+          }),
+
+      row("joint_extension", "m", kScalar, S::kPrismaticJoint,
+          "extension of the prismatic joint from its initial configuration",
+          [](Ctx c, std::size_t j) -> Sampled { return c.bodies().extension(j); }),
+
+      row("penetration_depth", "m", kScalar, S::kProbe,
+          "depth of the lowest point below the undisturbed bed surface",
+          [](Ctx c, std::size_t k) -> Sampled { return penetration(c.sim, c.probes[k]); }),
+      row("probe_position", "m", kVector, S::kGrainProbe, "centre of the grain",
+          [](Ctx c, std::size_t k) -> Sampled { return c.sim.grains.position[c.probes[k].slot]; }),
+      row("probe_velocity", "m/s", kVector, S::kGrainProbe, "velocity of the grain",
+          [](Ctx c, std::size_t k) -> Sampled { return c.sim.grains.velocity[c.probes[k].slot]; }),
+      row("probe_contact_force", "N", kVector, S::kGrainProbe,
+          "contact force on the grain (no gravity)",
+          [](Ctx c, std::size_t k) -> Sampled {
+            const Particles& p = c.sim.grains;
+            const std::size_t i = c.probes[k].slot;
+            return Vec3(p.force[i] - p.mass[i] * c.sim.settings().gravity);
+          }),
+  };
+}
+
+// What a source's instances are: its columns are grouped by family, each instance's together.
+enum class Family { kGrains, kRun, kWall, kBody, kJoint, kProbe };
+
+Family family_of(Source s) {
+  switch (s) {
+    case Source::kGrains:
+      return Family::kGrains;
+    case Source::kRun:
+      return Family::kRun;
+    case Source::kWall:
+      return Family::kWall;
+    case Source::kBody:
+    case Source::kBodyWithJoints:
+      return Family::kBody;
+    case Source::kPrismaticJoint:
+      return Family::kJoint;
+    case Source::kProbe:
+    case Source::kGrainProbe:
+      break;
+  }
+  return Family::kProbe;
+}
+
+std::size_t members(Family f, Ctx c) {
+  const RigidBodies* rb = c.sim.bodies();
+  switch (f) {
+    case Family::kRun:
+      return 1;
+    case Family::kWall:
+      return c.sim.walls.size();
+    case Family::kBody:
+      return rb ? rb->size() : 0;
+    case Family::kJoint:
+      return rb ? rb->joints().size() : 0;
+    case Family::kProbe:
+      return c.probes.size();
+    case Family::kGrains:
+      break;
+  }
+  return 0;
+}
+
+std::string member_name(Family f, Ctx c, std::size_t i) {
+  switch (f) {
+    case Family::kWall:
+      return c.sim.walls[i].name;
+    case Family::kBody:
+      return c.bodies().spec(i).name;
+    case Family::kJoint:
+      return c.bodies().joints()[i].name;
+    case Family::kProbe:
+      return c.probes[i].name;
+    case Family::kRun:
+    case Family::kGrains:
+      break;
+  }
+  return "";
+}
+
+// Whether member i of the source's family is an instance of the source.
+bool applies(Source s, Ctx c, std::size_t i) {
+  switch (s) {
+    case Source::kBodyWithJoints:
+      return !c.bodies().joints().empty();
+    case Source::kPrismaticJoint:
+      return c.bodies().joints()[i].kind == JointKind::kPrismatic;
+    case Source::kGrainProbe:
+      return c.probes[i].body < 0;
+    default:
+      return true;
+  }
+}
+
+const char* source_text(Source s) {
+  switch (s) {
+    case Source::kGrains:
+      return "each grain";
+    case Source::kRun:
+      return "the run";
+    case Source::kWall:
+      return "each wall NAME";
+    case Source::kBody:
+      return "each dynamic body NAME";
+    case Source::kBodyWithJoints:
+      return "each dynamic body NAME, in a run with joints";
+    case Source::kPrismaticJoint:
+      return "each prismatic joint NAME";
+    case Source::kProbe:
+      return "each probe NAME";
+    case Source::kGrainProbe:
+      break;
+  }
+  return "each probe NAME of a grain";
+}
+
+const char* type_text(NumberType t) {
+  switch (t) {
+    case NumberType::kInt64:
+      return "int64";
+    case NumberType::kUInt16:
+      return "uint16";
+    case NumberType::kFloat64:
+      break;
+  }
+  return "float64";
+}
+
+}  // namespace
+
+double penetration(const Simulation& sim, const PenetrationProbe& p) {
+  const Particles& g = sim.grains;
+  const double low =
+      p.body >= 0 ? lowest_point(sim, p.body) : g.position[p.slot].z() - g.radius[p.slot];
+  return p.surface_z - low;
+}
+
+const std::vector<Recorder>& registered_recorders() {
+  static const std::vector<Recorder> registry = make_registry();
+  return registry;
+}
+
+std::vector<GrainField> grain_fields() {
+  std::vector<GrainField> fields;
+  for (const Recorder& r : registered_recorders())
+    if (r.source == Source::kGrains)
+      fields.push_back({r.name, r.unit, int(r.shape), r.type, r.sampling == Sampling::kSnapshot,
+                        r.meaning, r.field});
+  return fields;
+}
+
+TimeSeries::TimeSeries(const Simulation& sim, std::vector<PenetrationProbe> probes)
+    : sim_(sim), probes_(std::move(probes)) {
+  const RecordContext c{sim_, probes_};
+  for (Family f : {Family::kRun, Family::kWall, Family::kBody, Family::kJoint, Family::kProbe})
+    for (std::size_t i = 0; i < members(f, c); ++i)
+      for (const Recorder& r : registered_recorders()) {
+        if (r.sampling != Sampling::kRow || family_of(r.source) != f || !applies(r.source, c, i))
+          continue;
+        entries_.push_back({&r, i});
+        const std::string name =
+            f == Family::kRun ? r.name : std::string(r.name) + "/" + member_name(f, c, i);
+        columns_.push_back({name, r.unit, int(r.shape), r.meaning});
+        width_ += std::size_t(r.shape);
+      }
+}
+
+std::vector<double> TimeSeries::row() const {
+  const RecordContext c{sim_, probes_};
+  std::vector<double> values;
+  values.reserve(width_);
+  for (std::size_t k = 0; k < entries_.size(); ++k) {
+    const Sampled s = entries_[k].recorder->sample(c, entries_[k].instance);
+    if (s.width != columns_[k].width)
+      throw std::logic_error("recorder '" + columns_[k].name + "' gave " + std::to_string(s.width) +
+                             " numbers, registered with " + std::to_string(columns_[k].width));
+    values.insert(values.end(), s.v.begin(), s.v.begin() + s.width);
+  }
+  return values;
+}
+
+std::string output_table() {
+  std::ostringstream o;
+  o << "| dataset | unit | shape | type | source | sampled | meaning |\n"
+       "|---|---|---|---|---|---|---|\n";
+  for (const Recorder& r : registered_recorders()) {
+    const int w = int(r.shape);
+    const std::string tail = w == 1 ? ")" : "," + std::to_string(w) + ")";
+    std::string path, shape, when;
+    if (r.sampling == Sampling::kOnce) {
+      path = std::string("/grains/") + r.name;
+      shape = "(N" + tail;
+      when = "once, when the file is created";
+    } else if (r.sampling == Sampling::kSnapshot) {
+      path = std::string("/snapshots/") + r.name;
+      shape = "(S,N" + tail;
+      when = "every snapshot";
+    } else {
+      path = std::string("/timeseries/") + r.name + (r.source == Source::kRun ? "" : "/NAME");
+      shape = "(T" + tail;
+      when = "every row";
+    }
+    o << "| `" << path << "` | " << r.unit << " | " << shape << " | " << type_text(r.type) << " | "
+      << source_text(r.source) << " | " << when << " | " << r.meaning << " |\n";
+  }
+  return o.str();
+}
+
+}  // namespace regolith

@@ -1,0 +1,111 @@
+// Recorders: every quantity a run writes, registered once with its name, unit, shape, source
+// and sampling (the list in recorders.cpp). From that one list follow the run file's per-grain
+// fields (/grains, /snapshots) and time-series columns (/timeseries), the CSV columns, the XDMF
+// attributes, and the table `regolith outputs` prints and docs/output.md carries (a test keeps
+// them equal). A new output quantity (a joint branch, an IMU channel) is one more entry there.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "io/run_output.hpp"
+#include "sim/simulation.hpp"
+
+namespace regolith {
+
+// What a recorder samples: one value per grain (a per-grain field), or one column for the run,
+// or one column per wall, body, ... (named QUANTITY/NAME after it).
+enum class Source {
+  kGrains,
+  kRun,
+  kWall,
+  kBody,
+  kBodyWithJoints,  // each dynamic body, in a run with joints
+  kPrismaticJoint,
+  kProbe,
+  kGrainProbe,  // each probe of a grain (not of a body)
+};
+
+// When it is sampled: once, when the run file is created; with every snapshot
+// (`output.snapshot_interval`); with every time-series row (`output.timeseries_interval`).
+enum class Sampling { kOnce, kSnapshot, kRow };
+
+enum class Shape { kScalar = 1, kVector = 3, kQuaternion = 4 };  // width: numbers per value
+
+// Penetration of a named grain (an impactor) or body below the undisturbed bed surface.
+struct PenetrationProbe {
+  std::string name;
+  std::size_t slot = 0;  // grain slot, or
+  int body = -1;         // dynamic body
+  double surface_z = 0;  // m, mean top of the 10 highest bed grains in the column under it
+};
+
+// m: depth of the probe's lowest point below its bed surface (negative above it).
+double penetration(const Simulation& sim, const PenetrationProbe& p);
+
+// What a time-series recorder reads.
+struct RecordContext {
+  const Simulation& sim;
+  const std::vector<PenetrationProbe>& probes;
+  const StepDiagnostics& diag() const { return sim.diagnostics(); }
+  const RigidBodies& bodies() const { return *sim.bodies(); }  // only for body and joint sources
+};
+
+// One sampled value: a scalar, a vector (x, y, z) or a quaternion (w, x, y, z).
+struct Sampled {
+  std::array<double, 4> v{};
+  int width = 1;
+  Sampled(double s) : v{s, 0, 0, 0}, width(1) {}
+  Sampled(const Vec3& x) : v{x.x(), x.y(), x.z(), 0}, width(3) {}
+  Sampled(const Eigen::Quaterniond& q) : v{q.w(), q.x(), q.y(), q.z()}, width(4) {}
+};
+
+struct Recorder {
+  const char* name;  // dataset name; QUANTITY/NAME per instance for sources other than kRun
+  const char* unit;  // SI; "1" for a dimensionless number, count or index
+  Shape shape;
+  Source source;
+  Sampling sampling;
+  const char* meaning;  // one line, stored as the dataset's description
+  NumberType type = NumberType::kFloat64;
+  FieldView (*field)(const Particles&) = nullptr;  // source kGrains: the values of every grain
+  Sampled (*sample)(const RecordContext&, std::size_t instance) = nullptr;  // other sources
+};
+
+// Every registered recorder, in output order.
+const std::vector<Recorder>& registered_recorders();
+
+// The per-grain recorders, as RunOutput writes them.
+std::vector<GrainField> grain_fields();
+
+// The time series of one run: every row recorder once per instance of its source, grouped by
+// what they describe (the run, then each wall, each body, each joint, each probe).
+class TimeSeries {
+ public:
+  TimeSeries(const Simulation& sim, std::vector<PenetrationProbe> probes);
+  const std::vector<TimeSeriesColumn>& columns() const { return columns_; }
+  // The current values, column by column (vectors as 3 numbers, quaternions as 4). Throws
+  // std::logic_error if a recorder's value does not have its registered shape.
+  std::vector<double> row() const;
+  const std::vector<PenetrationProbe>& probes() const { return probes_; }
+
+ private:
+  struct Entry {
+    const Recorder* recorder;
+    std::size_t instance;
+  };
+  const Simulation& sim_;
+  std::vector<PenetrationProbe> probes_;
+  std::vector<Entry> entries_;  // same order as columns_
+  std::vector<TimeSeriesColumn> columns_;
+  std::size_t width_ = 0;
+};
+
+// The registry as a Markdown table: printed by `regolith outputs`, and carried by
+// docs/output.md (a test checks that they agree).
+std::string output_table();
+
+}  // namespace regolith
