@@ -33,7 +33,8 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(fcl REQUIRED)
 
 file(GLOB_RECURSE REGOLITH_LIB_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_SOURCE_DIR}/src/core/*.cpp ${CMAKE_SOURCE_DIR}/src/granular/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/core/*.cpp ${CMAKE_SOURCE_DIR}/src/model/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/granular/*.cpp
      ${CMAKE_SOURCE_DIR}/src/walls/*.cpp ${CMAKE_SOURCE_DIR}/src/io/*.cpp
      ${CMAKE_SOURCE_DIR}/src/rigid/*.cpp ${CMAKE_SOURCE_DIR}/src/sim/*.cpp)
 add_library(regolith_lib STATIC ${REGOLITH_LIB_SOURCES})

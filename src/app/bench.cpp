@@ -16,7 +16,7 @@
 
 #include "app/commands.hpp"
 #include "app/progress.hpp"
-#include "io/scenario.hpp"
+#include "io/scenario_reader.hpp"
 #include "sim/setup.hpp"
 #include "walls/mesh_contact.hpp"
 

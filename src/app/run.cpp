@@ -12,7 +12,7 @@
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_output.hpp"
-#include "io/scenario.hpp"
+#include "io/scenario_reader.hpp"
 #include "sim/recorders.hpp"
 #include "sim/setup.hpp"
 #include "walls/mesh_contact.hpp"
@@ -103,12 +103,13 @@ std::int64_t every(double interval, double fallback, double dt) {
 int command_validate(const std::string& file, const std::vector<std::string>& overrides) {
   const Scenario s = load_scenario(file, overrides);
   const Particles masses = grain_masses(s);
-  const DerivedTimestep d = derive_timestep(s, masses);
+  const TimestepInputs in = timestep_inputs(s);
+  const DerivedTimestep d = derive_timestep(in, masses);
   std::cout << "scenario " << s.path.string() << " is valid: '" << s.name << "', " << masses.size()
             << " grains, " << s.walls.size() << " walls, " << s.bodies.size() << " dynamic bodies, "
             << s.joints.size() << " joints, " << s.materials.size() << " materials, duration "
             << s.duration << " s\n"
-            << describe(d, s);
+            << describe(d, in, s.contact.k_t_over_k_n, s.duration);
   for (const BodySpec& b : s.bodies) {
     const Eigen::SelfAdjointEigenSolver<Mat3> es(b.inertia);
     const Vec3 m = es.eigenvalues();
@@ -141,7 +142,7 @@ int command_run(const RunOptions& o) {
               << (setup.bed_from_cache ? "loaded from " + s.bed.save : "settled") << "\n";
   if (!s.file_grains.empty())
     std::cerr << "regolith: " << s.file_grains.size() << " grains from " << s.grains_file << "\n";
-  std::cerr << describe(setup.timestep, s);
+  std::cerr << describe(setup.timestep, timestep_inputs(s), s.contact.k_t_over_k_n, s.duration);
 
   std::vector<PenetrationProbe> probes;
   for (const ProbeSpec& p : s.probes) probes.push_back(make_probe(p, s, setup));

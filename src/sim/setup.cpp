@@ -49,7 +49,32 @@ ContactSettings contact_for(const Scenario& s, const DerivedTimestep& d) {
   return c;
 }
 
+// m^2, the horizontal area of a bed region (for its height from its grains' volume).
+double horizontal_area(const BedRegion& r) {
+  if (r.kind == BedRegion::Kind::kCylinder) return kPi * r.radius * r.radius;
+  return (r.hi.x() - r.lo.x()) * (r.hi.y() - r.lo.y());
+}
+
 }  // namespace
+
+TimestepInputs timestep_inputs(const Scenario& s) {
+  TimestepInputs in;
+  in.file = s.path.string();
+  in.v_max = s.timestep.v_max;
+  in.gravity = s.gravity.norm();
+  in.bed_height = s.timestep.bed_height;
+  in.bed_area = s.bed.enabled ? horizontal_area(s.bed.region) : 0;
+  in.packing_fraction = s.timestep.packing_fraction;
+  in.overlap_max = s.timestep.overlap_max;
+  in.k_n = s.contact.k_n;
+  in.dt = s.timestep.dt;
+  in.steps_per_contact = s.timestep.steps_per_contact;
+  in.min_steps_per_contact = s.timestep.min_steps_per_contact;
+  in.skin = s.timestep.skin;
+  in.normal = s.contact.models.normal;
+  in.materials = s.materials;
+  return in;
+}
 
 Particles grain_masses(const Scenario& s) {
   Particles p;
@@ -67,12 +92,12 @@ Particles grain_masses(const Scenario& s) {
   return p;
 }
 
-void check_initial_overlaps(const Scenario& s, const Particles& p, const std::vector<Wall>& walls,
-                            std::size_t first_checked) {
+void check_initial_overlaps(const std::string& file, double max_initial_overlap, const Particles& p,
+                            const std::vector<Wall>& walls, std::size_t first_checked) {
   NeighbourList nl;
   nl.configure(p.radius, 0.0);
   nl.rebuild(p, 1);
-  const double bound = s.max_initial_overlap;
+  const double bound = max_initial_overlap;
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
       const std::size_t j = nl.partner[k];
@@ -84,7 +109,7 @@ void check_initial_overlaps(const Scenario& s, const Particles& p, const std::ve
           << 100 * overlap / std::min(p.radius[i], p.radius[j])
           << "% of the smaller radius) at the start; the bound is simulation.max_initial_overlap = "
           << bound;
-        throw InputError(s.path.string(), "grains", "", m.str());
+        throw InputError(file, "grains", "", m.str());
       }
     }
   std::vector<std::uint32_t> cand;
@@ -105,7 +130,7 @@ void check_initial_overlaps(const Scenario& s, const Particles& p, const std::ve
           m << "grain " << p.id[i] << " lies " << (w.mesh->grain_side > 0 ? "inside" : "outside")
             << " the closed mesh of wall '" << w.name << "' at the start (side = \""
             << (w.mesh->grain_side > 0 ? "outer" : "inner") << "\"); move the mesh or the grains";
-          throw InputError(s.path.string(), "grains", "", m.str());
+          throw InputError(file, "grains", "", m.str());
         }
       } else {
         overlap = p.radius[i] - w.closest(p.position[i]).distance;
@@ -114,7 +139,7 @@ void check_initial_overlaps(const Scenario& s, const Particles& p, const std::ve
         std::ostringstream m;
         m << "grain " << p.id[i] << " overlaps wall '" << w.name << "' by " << overlap
           << " m at the start; the bound is simulation.max_initial_overlap = " << bound;
-        throw InputError(s.path.string(), "grains", "", m.str());
+        throw InputError(file, "grains", "", m.str());
       }
     }
   }
@@ -155,7 +180,7 @@ std::vector<BodyCollision> body_collisions(const Scenario& s) {
 Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress) {
   Setup out;
   const Particles masses = grain_masses(s);
-  out.timestep = derive_timestep(s, masses);
+  out.timestep = derive_timestep(timestep_inputs(s), masses);
   const DerivedTimestep& d = out.timestep;
 
   Particles grains;
@@ -282,7 +307,7 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
     grains.add(static_cast<std::int64_t>(grains.size()), g.position, g.velocity, g.spin, g.radius,
                density_of(s, g), g.material);
   }
-  check_initial_overlaps(s, grains, s.walls, unchecked);
+  check_initial_overlaps(s.path.string(), s.max_initial_overlap, grains, s.walls, unchecked);
 
   out.sim = std::make_unique<Simulation>(grains, s.walls, s.materials, contact_for(s, d),
                                          s.pair_overrides, settings_for(s, d, threads));

@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "io/scenario.hpp"
+#include "model/scenario.hpp"
 #include "sim/simulation.hpp"
 #include "sim/timestep.hpp"
 
@@ -29,12 +29,17 @@ struct Setup {
 // Grains with radii and masses only (for validate and for deriving dt before placing a bed).
 Particles grain_masses(const Scenario& s);
 
+// The inputs of the k_n/dt derivation, taken from the scenario's [timestep], [contact] and bed
+// (derive_timestep(timestep_inputs(s), grain_masses(s))).
+TimestepInputs timestep_inputs(const Scenario& s);
+
 // Builds everything; settles and caches the bed when the scenario asks for one.
 Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress);
 
-// Grain-grain and grain-wall overlaps above max_initial_overlap * radius are refused: grains in
-// slots >= first_checked against every grain and wall, every grain against the walls of bodies.
-void check_initial_overlaps(const Scenario& s, const Particles& p, const std::vector<Wall>& walls,
-                            std::size_t first_checked);
+// Grain-grain and grain-wall overlaps above max_initial_overlap * radius are refused, with an
+// InputError naming `file`: grains in slots >= first_checked against every grain and wall,
+// every grain against the walls of bodies.
+void check_initial_overlaps(const std::string& file, double max_initial_overlap, const Particles& p,
+                            const std::vector<Wall>& walls, std::size_t first_checked);
 
 }  // namespace regolith

@@ -9,18 +9,9 @@
 
 namespace regolith {
 
-namespace {
-
-double bed_area(const BedRegion& r) {
-  if (r.kind == BedRegion::Kind::kCylinder) return kPi * r.radius * r.radius;
-  return (r.hi.x() - r.lo.x()) * (r.hi.y() - r.lo.y());
-}
-
-}  // namespace
-
-DerivedTimestep derive_timestep(const Scenario& s, const Particles& grains) {
+DerivedTimestep derive_timestep(const TimestepInputs& in, const Particles& grains) {
   DerivedTimestep d;
-  const std::string file = s.path.string();
+  const std::string& file = in.file;
   if (grains.size() == 0) throw InputError(file, "grains", "", "the scenario has no grains");
   std::vector<double> r = grains.radius;
   std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
@@ -40,75 +31,74 @@ DerivedTimestep derive_timestep(const Scenario& s, const Particles& grains) {
   }
   d.typical_mass = mass_sum / count;
   d.smallest_radius = min_r;
-  const double x_max = s.timestep.overlap_max * min_r;
-  const double g = s.gravity.norm();
+  const double x_max = in.overlap_max * min_r;
+  const double g = in.gravity;
   const double rho = rho_sum / volume;
   const double size = 2.0 * std::cbrt(volume / count * 3.0 / (4.0 * kPi));  // mean diameter
-  d.bed_height = s.timestep.bed_height;
-  if (d.bed_height == 0 && s.bed.enabled)
-    d.bed_height = volume / (s.timestep.packing_fraction * bed_area(s.bed.region));
-  const double phi = s.timestep.packing_fraction;
-  if (s.timestep.v_max > 0) d.k_n_kinetic = d.typical_mass * std::pow(s.timestep.v_max / x_max, 2);
+  d.bed_height = in.bed_height;
+  if (d.bed_height == 0 && in.bed_area > 0)
+    d.bed_height = volume / (in.packing_fraction * in.bed_area);
+  const double phi = in.packing_fraction;
+  if (in.v_max > 0) d.k_n_kinetic = d.typical_mass * std::pow(in.v_max / x_max, 2);
   if (g > 0 && d.bed_height > 0)
     d.k_n_overburden = phi * rho * g * d.bed_height * size * size / x_max;
 
-  d.k_n_given = s.contact.k_n > 0;
-  d.k_n = d.k_n_given ? s.contact.k_n : std::max(d.k_n_kinetic, d.k_n_overburden);
+  d.k_n_given = in.k_n > 0;
+  d.k_n = d.k_n_given ? in.k_n : std::max(d.k_n_kinetic, d.k_n_overburden);
   if (d.k_n <= 0)
     throw InputError(file, "contact.k_n", "\"auto\"",
                      "cannot derive k_n: give timestep.v_max (Eq. 1.13) or gravity with a bed "
                      "(Eq. 1.14), or set contact.k_n in N/m");
 
   d.shortest_contact = kPi * std::sqrt(0.5 * min_mass / d.k_n);
-  if (s.contact.models.normal == NormalModel::kHertz) {
+  if (in.normal == NormalModel::kHertz) {
     // A Hertz contact is shortest at the fastest impact: t_c = 2.868 (m*^2 / (R* E*^2 v))^(1/5)
     // (Johnson 1985, Contact Mechanics, Sec. 11.4), for two of the lightest, smallest grains at
     // the stiffest pair's E*.
-    if (!(s.timestep.v_max > 0))
+    if (!(in.v_max > 0))
       throw InputError(file, "timestep.v_max", "0",
                        "normal = \"hertz\" needs the largest impact speed (m/s) to derive dt");
     double e_star = 0;
-    for (const Material& a : s.materials)
-      for (const Material& b : s.materials)
+    for (const Material& a : in.materials)
+      for (const Material& b : in.materials)
         if (a.youngs_modulus > 0 && b.youngs_modulus > 0)
           e_star =
               std::max(e_star, 1.0 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus +
                                       (1 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus));
     const double m_star = 0.5 * min_mass, r_star = 0.5 * min_r;
     d.shortest_contact =
-        2.868 * std::pow(m_star * m_star / (r_star * e_star * e_star * s.timestep.v_max), 0.2);
+        2.868 * std::pow(m_star * m_star / (r_star * e_star * e_star * in.v_max), 0.2);
   }
-  d.dt_given = s.timestep.dt > 0;
-  d.dt = d.dt_given ? s.timestep.dt : d.shortest_contact / s.timestep.steps_per_contact;
+  d.dt_given = in.dt > 0;
+  d.dt = d.dt_given ? in.dt : d.shortest_contact / in.steps_per_contact;
   d.steps_per_contact = d.shortest_contact / d.dt;
-  if (d.steps_per_contact < s.timestep.min_steps_per_contact) {
+  if (d.steps_per_contact < in.min_steps_per_contact) {
     std::ostringstream m;
     m << "the time step resolves the shortest contact (" << d.shortest_contact
       << " s, two of the lightest grains at k_n = " << d.k_n << " N/m) with only "
-      << d.steps_per_contact << " steps; at least " << s.timestep.min_steps_per_contact
+      << d.steps_per_contact << " steps; at least " << in.min_steps_per_contact
       << " are needed (30 recommended): use dt <= " << d.shortest_contact / 30 << " s";
     std::ostringstream v;
     v << d.dt;
     throw InputError(file, "timestep.dt", v.str(), m.str());
   }
-  if (s.timestep.v_max > 0)
-    d.expected_overlap_kinetic = s.timestep.v_max * std::sqrt(d.typical_mass / d.k_n);
+  if (in.v_max > 0) d.expected_overlap_kinetic = in.v_max * std::sqrt(d.typical_mass / d.k_n);
   if (d.k_n_overburden > 0)
     d.expected_overlap_overburden = phi * rho * g * d.bed_height * size * size / d.k_n;
-  d.skin = s.timestep.skin > 0 ? s.timestep.skin : 0.2 * d.median_radius;
+  d.skin = in.skin > 0 ? in.skin : 0.2 * d.median_radius;
   return d;
 }
 
-std::string describe(const DerivedTimestep& d, const Scenario& s) {
+std::string describe(const DerivedTimestep& d, const TimestepInputs& in, double k_t_over_k_n,
+                     double duration) {
   std::ostringstream o;
   o << "k_n                    = " << d.k_n << " N/m" << (d.k_n_given ? " (given)" : " (derived)")
     << "\n";
   if (d.k_n_kinetic > 0)
-    o << "  Eq. 1.13 (kinetic)   = " << d.k_n_kinetic << " N/m, v_max = " << s.timestep.v_max
-      << " m/s\n";
+    o << "  Eq. 1.13 (kinetic)   = " << d.k_n_kinetic << " N/m, v_max = " << in.v_max << " m/s\n";
   if (d.k_n_overburden > 0)
     o << "  Eq. 1.14 (overburden)= " << d.k_n_overburden << " N/m, H = " << d.bed_height << " m\n";
-  o << "k_t                    = " << d.k_n * s.contact.k_t_over_k_n << " N/m\n";
+  o << "k_t                    = " << d.k_n * k_t_over_k_n << " N/m\n";
   o << "typical grain mass     = " << d.typical_mass << " kg\n";
   o << "smallest radius        = " << d.smallest_radius << " m\n";
   o << "shortest contact       = " << d.shortest_contact << " s\n";
@@ -124,7 +114,7 @@ std::string describe(const DerivedTimestep& d, const Scenario& s) {
       << " m = " << 100 * d.expected_overlap_overburden / d.smallest_radius
       << "% of the smallest radius (bed bottom)\n";
   o << "neighbour skin         = " << d.skin << " m\n";
-  o << "steps for the run      = " << std::llround(s.duration / d.dt) << "\n";
+  o << "steps for the run      = " << std::llround(duration / d.dt) << "\n";
   return o.str();
 }
 

@@ -7,11 +7,33 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
+#include "granular/contact_law.hpp"
+#include "granular/material.hpp"
 #include "granular/particles.hpp"
-#include "io/scenario.hpp"
 
 namespace regolith {
+
+// What the choice of k_n and dt depends on besides the grains' radii and masses. The set-up
+// gathers it from a scenario (`timestep_inputs`, src/sim/setup.hpp); the defaults are the
+// [timestep] table's.
+struct TimestepInputs {
+  std::string file;               // the scenario, named in errors
+  double v_max = 0;               // m/s, expected largest impact speed (Eq. 1.13); 0 = not given
+  double gravity = 0;             // m/s^2, |g| (Eq. 1.14)
+  double bed_height = 0;          // m, H of Eq. 1.14; 0 = from the bed's volume and area
+  double bed_area = 0;            // m^2, horizontal area of the bed region; 0 = no bed
+  double packing_fraction = 0.6;  // phi of Eq. 1.14, and of H from the bed's volume
+  double overlap_max = 0.01;      // allowed overlap / smallest radius (Sec. 1.3: 1%)
+  double k_n = 0;                 // N/m given; 0 = derived
+  double dt = 0;                  // s given; 0 = derived
+  double steps_per_contact = 30;  // Eq. 2.1 and Sec. 2.3.3
+  double min_steps_per_contact = 10;         // below this the inputs are refused
+  double skin = 0;                           // m given; 0 = 0.2 * median grain radius
+  NormalModel normal = NormalModel::kHooke;  // kHertz: the contact time of Hertz theory
+  std::vector<Material> materials;           // Young's moduli and Poisson's ratios, for kHertz
+};
 
 struct DerivedTimestep {
   double k_n = 0;             // N/m, in use
@@ -32,10 +54,13 @@ struct DerivedTimestep {
 };
 
 // `grains` holds the radii and masses the run will have (positions are not needed).
-// Throws InputError when k_n cannot be derived or dt resolves a contact too coarsely.
-DerivedTimestep derive_timestep(const Scenario& s, const Particles& grains);
+// Throws InputError (naming in.file) when k_n cannot be derived or dt resolves a contact too
+// coarsely.
+DerivedTimestep derive_timestep(const TimestepInputs& in, const Particles& grains);
 
-// Human-readable summary, one quantity a line with its unit (printed by `regolith validate`).
-std::string describe(const DerivedTimestep& d, const Scenario& s);
+// Human-readable summary, one quantity a line with its unit (printed by `regolith validate`):
+// the tangential stiffness at k_t / k_n = `k_t_over_k_n`, the steps of a run of `duration` s.
+std::string describe(const DerivedTimestep& d, const TimestepInputs& in, double k_t_over_k_n,
+                     double duration);
 
 }  // namespace regolith

@@ -6,7 +6,7 @@
 
 #include <cstdio>
 
-#include "io/scenario.hpp"
+#include "io/scenario_reader.hpp"
 #include "sim/setup.hpp"
 
 namespace regolith {

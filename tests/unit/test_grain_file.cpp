@@ -13,7 +13,7 @@
 
 #include "core/error.hpp"
 #include "io/grain_file.hpp"
-#include "io/scenario.hpp"
+#include "io/scenario_reader.hpp"
 #include "sim/setup.hpp"
 
 namespace regolith {

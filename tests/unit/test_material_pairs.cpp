@@ -11,7 +11,7 @@
 
 #include "../support/harness.hpp"
 #include "../support/scenario_file.hpp"
-#include "io/scenario.hpp"
+#include "io/scenario_reader.hpp"
 
 namespace regolith {
 namespace {

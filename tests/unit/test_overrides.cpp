@@ -9,7 +9,7 @@
 #include <cstdio>
 
 #include "../support/scenario_file.hpp"
-#include "io/scenario.hpp"
+#include "io/scenario_reader.hpp"
 #include "sim/setup.hpp"
 
 namespace regolith {

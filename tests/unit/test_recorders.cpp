@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-#include "io/scenario.hpp"
+#include "io/scenario_reader.hpp"
 #include "sim/recorders.hpp"
 #include "sim/setup.hpp"
 

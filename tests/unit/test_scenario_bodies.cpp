@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
-#include "io/scenario.hpp"
+#include "io/scenario_reader.hpp"
 #include "walls/mesh_contact.hpp"
 
 namespace regolith {

@@ -10,7 +10,7 @@
 
 #include "../support/scenario_file.hpp"
 #include "core/error.hpp"
-#include "io/scenario.hpp"
+#include "io/scenario_reader.hpp"
 #include "sim/setup.hpp"
 #include "sim/timestep.hpp"
 
@@ -51,7 +51,7 @@ material = "steel"
 DerivedTimestep derived(const std::string& name, const std::string& text,
                         const std::vector<std::string>& overrides = {}) {
   const Scenario s = load_scenario(testing::ScenarioFile(name, text), overrides);
-  return derive_timestep(s, grain_masses(s));
+  return derive_timestep(timestep_inputs(s), grain_masses(s));
 }
 
 void report(const char* what, const DerivedTimestep& d) {
@@ -159,6 +159,42 @@ region = { type = "box", lo = [0.0, 0.0, 0.0], hi = [0.01, 0.01, 0.05] }
   EXPECT_REL(d.k_n, 41.092032, 1e-7);
   EXPECT_REL(d.shortest_contact, 1.1214254e-3, 1e-7);
   EXPECT_REL(d.dt, 3.7380846e-5, 1e-7);
+}
+
+// The derivation needs no scenario: its inputs and the grains. The two glass grains of kListed
+// (the steel impactor is no bed grain, and the median radius is 2 mm with or without it) give
+// the numbers of KineticRegimeEq113; a bed area instead of a height gives H = V / (phi A) =
+// 4/3 pi 9e-9 / (0.6 x 1e-4) = 2 pi 1e-4 m; too coarse a step is refused naming the inputs' file.
+TEST(DerivedTimestep, FromItsInputsAlone) {
+  Particles grains;
+  grains.add(0, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 1e-3, 2500.0, 0);
+  grains.add(1, Vec3(0.01, 0, 0), Vec3::Zero(), Vec3::Zero(), 2e-3, 2500.0, 0);
+  TimestepInputs in;
+  in.file = "inputs.toml";
+  in.v_max = 1.0;
+  in.gravity = 9.81;
+  in.bed_height = 0.1;
+  DerivedTimestep d = derive_timestep(in, grains);
+  EXPECT_REL(d.k_n_kinetic, 471238.89804, 1e-10);
+  EXPECT_REL(d.k_n_overburden, 1604.3358, 1e-7);
+  EXPECT_EQ(d.k_n, d.k_n_kinetic);
+  EXPECT_REL(d.dt, 3.4906585040e-7, 1e-9);
+  EXPECT_REL(d.skin, 4e-4, 1e-12);
+
+  in.bed_height = 0;
+  in.bed_area = 1e-4;
+  d = derive_timestep(in, grains);
+  EXPECT_REL(d.bed_height, 2 * kPi * 1e-4, 1e-12);
+
+  in.dt = 1e-6;  // 10.47 steps per contact, below a minimum of 20
+  in.min_steps_per_contact = 20;
+  try {
+    derive_timestep(in, grains);
+    ADD_FAILURE() << "a step of 10 per contact was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("inputs.toml: key 'timestep.dt'"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

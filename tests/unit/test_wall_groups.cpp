@@ -12,7 +12,7 @@
 #include "../support/harness.hpp"
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
-#include "io/scenario.hpp"
+#include "io/scenario_reader.hpp"
 #include "walls/wall_groups.hpp"
 
 namespace regolith {

@@ -1,5 +1,8 @@
-// A scenario: everything a run needs, read from TOML and validated once, with defaults that
-// mirror the TOML tables. docs/scenarios.md lists every key with its unit and default.
+// A scenario: everything a run needs, as plain data with defaults that mirror the TOML tables
+// (docs/scenarios.md lists every key with its unit and default). Nothing here parses: the
+// reader (src/io/scenario_reader.hpp) fills and validates these structs once, and the set-up
+// (src/sim/setup.hpp) turns them into a simulation and the small input structs the physics
+// functions take (TimestepInputs, ...).
 #pragma once
 
 #include <cstdint>
@@ -103,14 +106,5 @@ struct Scenario {
   OutputSpec output;
   std::vector<ProbeSpec> probes;
 };
-
-// Reads and validates a scenario; `overrides` are "key=value" strings from --set.
-// Throws InputError naming the file, key and value.
-Scenario load_scenario(const std::filesystem::path& path,
-                       const std::vector<std::string>& overrides);
-
-// Where material presets live: the scenario's folder, then the installed/source assets folder.
-std::filesystem::path find_asset(const std::filesystem::path& relative,
-                                 const std::filesystem::path& scenario_dir);
 
 }  // namespace regolith

@@ -1,4 +1,4 @@
-#include "io/scenario.hpp"
+#include "io/scenario_reader.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
