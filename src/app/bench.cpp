@@ -173,8 +173,8 @@ std::string grain_origin(const Scenario& s, const Setup& setup) {
   auto add = [&](const std::string& part) { origin += (origin.empty() ? "" : ", ") + part; };
   if (!s.grains_checkpoint.empty()) add("checkpoint " + s.grains_checkpoint);
   if (s.bed.enabled) add(setup.bed_from_cache ? "bed from cache" : "bed settled now");
-  if (!s.file_grains.empty())
-    add(std::to_string(s.file_grains.size()) + " grains from " + s.grains_file);
+  if (setup.file_grains > 0)
+    add(std::to_string(setup.file_grains) + " grains from " + s.grains_file);
   if (!s.grains.empty()) add(std::to_string(s.grains.size()) + " listed grains");
   return origin;
 }

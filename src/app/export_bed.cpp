@@ -21,7 +21,7 @@ namespace regolith {
 int command_export_bed(const ExportOptions& o) {
   namespace fs = std::filesystem;
   check_grain_file_name(o.out);  // before a bed settles for minutes
-  const Scenario s = load_scenario(o.scenario, o.overrides);
+  Scenario s = load_scenario(o.scenario, o.overrides);
   std::vector<std::string> names;
   for (const Material& m : s.materials) names.push_back(m.name);
   Particles grains;

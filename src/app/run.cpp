@@ -122,7 +122,7 @@ int command_validate(const std::string& file, const std::vector<std::string>& ov
 
 int command_run(const RunOptions& o) {
   namespace fs = std::filesystem;
-  const Scenario s = load_scenario(o.scenario, o.overrides);
+  Scenario s = load_scenario(o.scenario, o.overrides);
   const int threads = o.threads > 0 ? o.threads : s.threads;
   fs::create_directories(o.out_dir);
 
@@ -138,10 +138,10 @@ int command_run(const RunOptions& o) {
   settle_line.finish();
   Simulation& sim = *setup.sim;
   if (s.bed.enabled)
-    std::cerr << "regolith: bed of " << setup.bed_grains - s.file_grains.size() << " grains "
+    std::cerr << "regolith: bed of " << setup.bed_grains - setup.file_grains << " grains "
               << (setup.bed_from_cache ? "loaded from " + s.bed.save : "settled") << "\n";
-  if (!s.file_grains.empty())
-    std::cerr << "regolith: " << s.file_grains.size() << " grains from " << s.grains_file << "\n";
+  if (setup.file_grains > 0)
+    std::cerr << "regolith: " << setup.file_grains << " grains from " << s.grains_file << "\n";
   std::cerr << describe(setup.timestep, timestep_inputs(s), s.contact.k_t_over_k_n, s.duration);
 
   std::vector<PenetrationProbe> probes;

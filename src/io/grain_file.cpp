@@ -7,9 +7,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 #include "core/error.hpp"
 
@@ -93,14 +95,29 @@ void require_positive(const fs::path& path, double v, const std::string& text, s
 }
 
 // Ids must be unique: the LAMMPS Velocities section refers to them, and a repeated id is
-// almost always a grain written twice.
-void check_unique_id(const fs::path& path, std::map<std::int64_t, std::size_t>& seen,
-                     std::int64_t id, const std::string& text, std::size_t line, std::size_t column,
-                     const std::string& name) {
-  const auto [it, fresh] = seen.emplace(id, line);
-  if (!fresh)
-    fail(path, where(line, column, name) + " = " + text + ": duplicate id (first on line " +
-                   std::to_string(it->second) + ")");
+// almost always a grain written twice. Checked once all ids are read, on a sorted copy (16 bytes
+// a grain, where a std::map took some 64), reporting the repeat that comes first in the file.
+struct IdLine {
+  std::int64_t id;
+  std::size_t line;
+};
+void check_unique_ids(const fs::path& path, std::vector<IdLine> ids, std::size_t column,
+                      const std::string& name) {
+  std::sort(ids.begin(), ids.end(), [](const IdLine& a, const IdLine& b) {
+    return a.id < b.id || (a.id == b.id && a.line < b.line);
+  });
+  const IdLine* first = nullptr;  // the first line of the earliest repeat
+  std::size_t repeat_line = 0;
+  for (std::size_t k = 1; k < ids.size(); ++k)
+    if (ids[k].id == ids[k - 1].id && (repeat_line == 0 || ids[k].line < repeat_line)) {
+      std::size_t f = k - 1;
+      while (f > 0 && ids[f - 1].id == ids[k].id) --f;
+      first = &ids[f];
+      repeat_line = ids[k].line;
+    }
+  if (first)
+    fail(path, where(repeat_line, column, name) + " = " + std::to_string(first->id) +
+                   ": duplicate id (first on line " + std::to_string(first->line) + ")");
 }
 
 // ---- CSV ----------------------------------------------------------------------------------
@@ -115,7 +132,8 @@ GrainFile read_csv(const fs::path& path, std::istream& in) {
   int column[kN];
   std::fill(column, column + kN, -1);
   std::size_t columns = 0, header_line = 0, n = 0;
-  std::map<std::int64_t, std::size_t> ids;
+  std::vector<IdLine> ids;
+  std::size_t id_column = 0;
   for (std::string raw; std::getline(in, raw);) {
     ++n;
     const std::string text = trim(raw);
@@ -183,12 +201,14 @@ GrainFile read_csv(const fs::path& path, std::istream& in) {
     if (column[kId] >= 0) {
       const std::size_t c = std::size_t(column[kId]) + 1;
       g.id = parse_integer(path, cell(kId), n, c, "id");
-      check_unique_id(path, ids, g.id, cell(kId), n, c, "id");
+      ids.push_back({g.id, n});
+      id_column = c;
     } else {
       g.id = std::int64_t(out.grains.size()) + 1;
     }
     out.grains.push_back(std::move(g));
   }
+  check_unique_ids(path, std::move(ids), id_column, "id");
   if (header_line == 0)
     fail(path,
          "the file is empty: a CSV of grains starts with a header row naming its columns "
@@ -202,13 +222,13 @@ GrainFile read_csv(const fs::path& path, std::istream& in) {
 // ---- LAMMPS data file ---------------------------------------------------------------------
 
 // The text before a '#' comment.
-std::string content_of(const std::string& line) {
-  return trim(line.substr(0, line.find('#')));
+std::string content_of(std::string_view line) {
+  return trim(std::string(line.substr(0, line.find('#'))));
 }
 
-std::string comment_of(const std::string& line) {
+std::string comment_of(std::string_view line) {
   const auto hash = line.find('#');
-  return hash == std::string::npos ? "" : trim(line.substr(hash + 1));
+  return hash == std::string::npos ? "" : trim(std::string(line.substr(hash + 1)));
 }
 
 bool starts_with_digit(const std::string& s) {
@@ -270,12 +290,18 @@ void read_header_line(const fs::path& path, std::size_t line,
 GrainFile read_lammps(const fs::path& path, std::istream& in) {
   GrainFile out;
   out.format = GrainFile::Format::kLammpsData;
-  std::vector<std::string> lines;
-  for (std::string raw; std::getline(in, raw);) lines.push_back(raw);
+  // the whole file in one buffer and a view of each line (a std::string a line took ~50% more)
+  const std::string buffer{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  std::vector<std::string_view> lines;
+  for (std::size_t b = 0; b < buffer.size();) {
+    const std::size_t e = std::min(buffer.find('\n', b), buffer.size());
+    lines.emplace_back(buffer.data() + b, e - b);
+    b = e + 1;
+  }
   if (lines.empty()) fail(path, "the file is empty");
   // Line 1 is a title that read_data skips; write_data puts "units = STYLE" into it.
   if (const auto u = lines[0].find("units = "); u != std::string::npos) {
-    const std::vector<std::string> words = split_whitespace(lines[0].substr(u + 8));
+    const std::vector<std::string> words = split_whitespace(std::string(lines[0].substr(u + 8)));
     const std::string units = words.empty() ? "" : words.front();
     if (units != "si" && units != "si,")
       fail(path, "line 1: the file was written in LAMMPS units '" + units +
@@ -300,8 +326,7 @@ GrainFile read_lammps(const fs::path& path, std::istream& in) {
   if (h.atom_types < 1) fail(path, "the header has no 'N atom types' line (N >= 1)");
   out.atom_types = int(h.atom_types);
 
-  std::map<std::int64_t, std::size_t> slot_of;     // atom-ID -> index into out.grains
-  std::map<std::int64_t, std::size_t> atom_lines;  // atom-ID -> its line in the Atoms section
+  std::vector<std::pair<std::int64_t, std::size_t>> slot_of;  // (atom-ID, index into out.grains)
   std::size_t atoms_line = 0, velocities_line = 0;
   while (i < lines.size()) {
     const std::string name = content_of(lines[i]);
@@ -357,8 +382,7 @@ GrainFile read_lammps(const fs::path& path, std::istream& in) {
         FileGrain g;
         g.line = line;
         g.id = parse_integer(path, v[0], line, 1, names[0]);
-        check_unique_id(path, atom_lines, g.id, v[0], line, 1, names[0]);
-        slot_of[g.id] = out.grains.size();
+        slot_of.emplace_back(g.id, out.grains.size());
         if (!v[1].empty() && std::isalpha(static_cast<unsigned char>(v[1][0])))
           fail(path, where(line, 2, names[1]) + " = " + v[1] +
                          ": a type label; regolith reads numeric atom types");
@@ -382,6 +406,10 @@ GrainFile read_lammps(const fs::path& path, std::istream& in) {
                            "file with unwrapped positions and zero image flags)");
         out.grains.push_back(std::move(g));
       }
+      std::vector<IdLine> ids(out.grains.size());
+      for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = {out.grains[k].id, out.grains[k].line};
+      check_unique_ids(path, std::move(ids), 1, names[0]);
+      std::sort(slot_of.begin(), slot_of.end());
     } else if (name == "Velocities") {
       if (!atoms_line) fail(path, at + "the Velocities section must come after the Atoms section");
       if (velocities_line)
@@ -390,7 +418,7 @@ GrainFile read_lammps(const fs::path& path, std::istream& in) {
       velocities_line = keyword_line;
       check_count("Velocities");
       static const char* names[] = {"atom-ID", "vx", "vy", "vz", "wx", "wy", "wz"};
-      std::map<std::int64_t, std::size_t> seen;
+      std::vector<std::size_t> seen(out.grains.size(), 0);  // the line of each grain's velocity
       for (std::size_t r : rows) {
         const std::size_t line = r + 1;
         const std::vector<std::string> v = split_whitespace(content_of(lines[r]));
@@ -402,10 +430,14 @@ GrainFile read_lammps(const fs::path& path, std::istream& in) {
           return parse_number(path, v[c], line, c + 1, names[c]);
         };
         const std::int64_t id = parse_integer(path, v[0], line, 1, names[0]);
-        check_unique_id(path, seen, id, v[0], line, 1, names[0]);
-        const auto it = slot_of.find(id);
-        if (it == slot_of.end())
+        const auto it =
+            std::lower_bound(slot_of.begin(), slot_of.end(), std::make_pair(id, std::size_t(0)));
+        if (it == slot_of.end() || it->first != id)
           fail(path, where(line, 1, names[0]) + " = " + v[0] + ": no atom has this id");
+        if (seen[it->second])
+          fail(path, where(line, 1, names[0]) + " = " + v[0] + ": duplicate id (first on line " +
+                         std::to_string(seen[it->second]) + ")");
+        seen[it->second] = line;
         FileGrain& g = out.grains[it->second];
         g.velocity = Vec3(number(1), number(2), number(3));
         g.spin = Vec3(number(4), number(5), number(6));

@@ -177,10 +177,9 @@ std::vector<BodyCollision> body_collisions(const Scenario& s) {
 
 }  // namespace
 
-Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress) {
+Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
   Setup out;
-  const Particles masses = grain_masses(s);
-  out.timestep = derive_timestep(timestep_inputs(s), masses);
+  out.timestep = derive_timestep(timestep_inputs(s), grain_masses(s));  // (the masses freed here)
   const DerivedTimestep& d = out.timestep;
 
   Particles grains;
@@ -300,6 +299,8 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
   for (const GrainSpec& g : s.file_grains)
     grains.add(static_cast<std::int64_t>(grains.size()), g.position, g.velocity, g.spin, g.radius,
                g.density, g.material);
+  out.file_grains = s.file_grains.size();
+  std::vector<GrainSpec>().swap(s.file_grains);  // the grains are the simulation's from here
   out.bed_grains = grains.size();
 
   for (const GrainSpec& g : s.grains) {
@@ -309,21 +310,22 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
   }
   check_initial_overlaps(s.path.string(), s.max_initial_overlap, grains, s.walls, unchecked);
 
-  out.sim = std::make_unique<Simulation>(grains, s.walls, s.materials, contact_for(s, d),
+  // the grains move into the simulation (a bed's start keeps its own copy for the springs)
+  if (have_start) start.particles = grains;
+  out.sim = std::make_unique<Simulation>(std::move(grains), s.walls, s.materials, contact_for(s, d),
                                          s.pair_overrides, settings_for(s, d, threads));
   if (!s.bodies.empty())
     out.sim->attach_bodies(std::make_unique<RigidBodies>(s.bodies, s.joints, body_collisions(s)));
   if (have_start) {
     // keep the bed's grain-grain springs: extend its rows with empty rows for added grains
-    CheckpointState carry = start;
-    carry.particles = grains;
+    CheckpointState carry = std::move(start);
     carry.time = 0;
     carry.step = 0;
     carry.last_rebuild_time = 0;
     carry.walls.clear();
     const std::uint32_t end = carry.row_start.empty() ? 0 : carry.row_start.back();
-    carry.row_start.resize(grains.size() + 1, end);
-    carry.reference_position = grains.position;
+    carry.row_start.resize(carry.particles.size() + 1, end);
+    carry.reference_position = carry.particles.position;
     out.sim->restore(carry);
     out.sim->initialize();
   } else {

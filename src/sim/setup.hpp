@@ -23,6 +23,7 @@ struct Setup {
   std::vector<std::size_t> named_grain;  // slot of each [[grains.list]] entry, in order
   // bed grains (checkpoint, settled bed, grains.file) occupy slots [0, bed_grains)
   std::size_t bed_grains = 0;
+  std::size_t file_grains = 0;  // of them from grains.file
   bool bed_from_cache = false;
 };
 
@@ -33,8 +34,10 @@ Particles grain_masses(const Scenario& s);
 // (derive_timestep(timestep_inputs(s), grain_masses(s))).
 TimestepInputs timestep_inputs(const Scenario& s);
 
-// Builds everything; settles and caches the bed when the scenario asks for one.
-Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress);
+// Builds everything; settles and caches the bed when the scenario asks for one. The grains of
+// grains.file move into the simulation: s.file_grains is empty afterwards (Setup::file_grains
+// keeps their count), so that a bed of 10^6 grains is not held twice.
+Setup build_setup(Scenario& s, int threads, const SettleProgress& progress);
 
 // Grain-grain and grain-wall overlaps above max_initial_overlap * radius are refused, with an
 // InputError naming `file`: grains in slots >= first_checked against every grain and wall,

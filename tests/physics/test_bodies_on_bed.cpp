@@ -13,7 +13,7 @@ namespace regolith {
 namespace {
 
 TEST(BodiesOnBed, MeshedCubeDroppedOnBedComesToRest) {
-  const Scenario s = load_scenario(
+  Scenario s = load_scenario(
       std::filesystem::path(REGOLITH_SOURCE_DIR) / "tests/physics/data/cube_on_bed.toml", {});
   regolith::Setup setup = build_setup(s, 1, {});  // one thread: ctest runs tests side by side
   Simulation& sim = *setup.sim;

@@ -355,7 +355,7 @@ TEST_F(GrainFileTest, FileGrainsComeAfterTheBedAndAreCheckedForOverlaps) {
       "[[grains.list]]\nname = \"ball\"\nposition = [0.0, 0.0, 0.01]\nradius = 2e-3\n"
       "material = \"steel\"\n";
   {
-    const Scenario s =
+    Scenario s =
         load_scenario(scenario("file = \"bed.csv\"\nfile_material = \"glass\"\n" + listed), {});
     const regolith::Setup setup = build_setup(s, 1, {});
     ASSERT_EQ(setup.sim->grains.size(), 3u);
@@ -370,7 +370,7 @@ TEST_F(GrainFileTest, FileGrainsComeAfterTheBedAndAreCheckedForOverlaps) {
        {"x,y,z,radius,density\n0.0,0,0.0011,1e-3,2500\n0.0015,0,0.0011,1e-3,2500\n",
         "x,y,z,radius,density\n0.0,0,0.0005,1e-3,2500\n"}) {
     write("bad.csv", text);
-    const Scenario s =
+    Scenario s =
         load_scenario(scenario("file = \"bad.csv\"\nfile_material = \"glass\"\n"), {});
     try {
       build_setup(s, 1, {});

@@ -80,7 +80,7 @@ TEST(Overrides, SetValuesReachTheResolvedScenario) {
 }
 
 TEST(Overrides, RunOfTheOverriddenScenarioReboundsWithTheOverriddenRestitution) {
-  const Scenario s = load_scenario(testing::ScenarioFile("set_run", kBase), kOverrides);
+  Scenario s = load_scenario(testing::ScenarioFile("set_run", kBase), kOverrides);
   regolith::Setup setup = build_setup(s, 1, {});
   Simulation& sim = *setup.sim;
   // k_n from Eq. 1.13 with v_max = 0.5 m/s: m = 2500 x 4/3 pi (1e-3)^3 = 1.0471975512e-5 kg,

@@ -119,7 +119,7 @@ velocity = [0.0, 0.0, -0.5]
 radius = 1e-3
 material = "glass"
 )";
-  const Scenario s = load_scenario(dir / "s.toml", {});
+  Scenario s = load_scenario(dir / "s.toml", {});
   regolith::Setup setup = build_setup(s, 1, {});
   Simulation& sim = *setup.sim;
   PenetrationProbe ball{"ball", setup.named_grain[0], -1, 0.002};
