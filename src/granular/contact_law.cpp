@@ -24,6 +24,32 @@ void add_params(const SubModelInfo& m, std::vector<ParamSpec>& out) {
 
 }  // namespace
 
+void serialize_history(StateArchive& ar, std::vector<ContactHistory>& history, std::size_t block) {
+  ArchiveGroup g(ar, "history");
+  std::vector<Vec3> tangential, rolling;
+  std::vector<double> twisting, closing;
+  if (!ar.reading()) {
+    for (const ContactHistory& h : history) {
+      tangential.push_back(h.tangential_spring);
+      rolling.push_back(h.rolling_spring);
+      twisting.push_back(h.twisting_spring);
+      closing.push_back(h.closing_speed);
+    }
+  }
+  ar.field("tangential_spring", tangential, "m", block);
+  ar.field("rolling_spring", rolling, "m", block);
+  ar.field("twisting_spring", twisting, "rad", block);
+  // NaN for a contact that has not had a step yet
+  ar.field("closing_speed", closing, "m/s", block);
+  if (!ar.reading()) return;
+  const std::size_t k = tangential.size();
+  if (rolling.size() != k || twisting.size() != k || closing.size() != k)
+    ar.fail("the history fields differ in length");
+  history.resize(k);
+  for (std::size_t i = 0; i < k; ++i)
+    history[i] = {tangential[i], rolling[i], twisting[i], closing[i]};
+}
+
 const std::vector<SubModelInfo>& registered_sub_models() {
   static const std::vector<SubModelInfo> all = [] {
     std::vector<SubModelInfo> v;

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/state_archive.hpp"
 #include "core/types.hpp"
 
 namespace regolith {
@@ -51,6 +52,11 @@ struct ContactHistory {
 
   bool begun() const { return closing_speed == closing_speed; }  // false for NaN
 };
+
+// The history of a list's contacts in the group "history" of the current group: one field per
+// quantity, (k,3) or (k), or (k/block, block, ...) for `block` slots per row (io/checkpoint.hpp).
+void serialize_history(StateArchive& ar, std::vector<ContactHistory>& history,
+                       std::size_t block = 0);
 
 // Parameters of one material pair, resolved before the hot loop. Damping coefficients are
 // stored as C / sqrt(reduced mass) because the reduced mass differs from contact to contact:

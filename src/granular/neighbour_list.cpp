@@ -12,6 +12,23 @@
 
 namespace regolith {
 
+void PairList::serialize(StateArchive& ar) {
+  ar.field("row_start", row_start, "1");  // (n+1) offsets into partner
+  ar.field("partner", partner, "1");      // grain slot
+  serialize_history(ar, history);
+  ar.field("reference_position", reference_position, "m");
+  if (!ar.reading()) return;
+  bool csr = row_start.empty() ? partner.empty()
+                               : row_start.front() == 0 && row_start.back() == partner.size() &&
+                                     std::is_sorted(row_start.begin(), row_start.end());
+  const std::size_t n = row_start.empty() ? 0 : row_start.size() - 1;
+  for (std::uint32_t j : partner) csr = csr && j < n;
+  if (!csr || history.size() != partner.size())
+    ar.fail("row_start, partner and history are no CSR list");
+  if (!reference_position.empty() && reference_position.size() + 1 != row_start.size())
+    ar.fail("reference_position and row_start do not have one row per grain");
+}
+
 void NeighbourList::configure(const std::vector<double>& radius, double skin, double large_factor) {
   skin_ = skin;
   const std::size_t n = radius.size();

@@ -23,7 +23,19 @@
 
 namespace regolith {
 
-class NeighbourList {
+// What a restart needs of the neighbour list, kept verbatim by checkpoints: CSR rows by owner
+// grain with the contact history beside each entry, and the positions of the last rebuild.
+struct PairList {
+  std::vector<std::uint32_t> row_start;  // (n+1)
+  std::vector<std::uint32_t> partner;    // (pairs)
+  std::vector<ContactHistory> history;   // (pairs)
+  std::vector<Vec3> reference_position;  // (n,3) m, positions at the last rebuild
+
+  // A checkpoint's /lists/pairs. Reading refuses rows that are no CSR over their partners.
+  void serialize(StateArchive& ar);
+};
+
+class NeighbourList : public PairList {
  public:
   // Classifies grains (radii are constant over a run) and sets the skin (m).
   void configure(const std::vector<double>& radius, double skin, double large_factor = 4.0);
@@ -46,11 +58,6 @@ class NeighbourList {
   bool is_large(std::size_t i) const { return large_[i] != 0; }
   std::size_t large_count() const { return large_slots_.size(); }
 
-  // CSR storage, public because checkpoints save and restore it verbatim.
-  std::vector<std::uint32_t> row_start;  // (n+1)
-  std::vector<std::uint32_t> partner;    // (pairs)
-  std::vector<ContactHistory> history;   // (pairs)
-  std::vector<Vec3> reference_position;  // (n,3) m, positions at the last rebuild
   std::int64_t rebuilds = 0;
   // The rows of each slab: slab_rows[slab_start[s] .. slab_start[s+1]) are the grid grains of
   // slab s, ascending. Large grains are in large_slots() instead.

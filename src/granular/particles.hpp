@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/state_archive.hpp"
 #include "core/types.hpp"
 
 namespace regolith {
@@ -25,6 +26,10 @@ struct Particles {
   std::vector<std::int64_t> id;
 
   std::size_t size() const { return radius.size(); }
+  // Whether every array has size() entries.
+  bool consistent() const;
+  // Every array, under its name (a checkpoint's /grains).
+  void serialize(StateArchive& ar);
 
   // Appends one solid sphere of uniform density (kg/m^3).
   void add(std::int64_t grain_id, const Vec3& x, const Vec3& v, const Vec3& w, double r,

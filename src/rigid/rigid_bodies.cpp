@@ -80,7 +80,10 @@ struct RigidBodies::Impl {
 
 RigidBodies::RigidBodies(std::vector<BodySpec> bodies, std::vector<JointSpec> joints,
                          const std::vector<BodyCollision>& collisions)
-    : impl_(std::make_unique<Impl>()), specs_(std::move(bodies)), joints_(std::move(joints)) {
+    : impl_(std::make_unique<Impl>()),
+      specs_(std::move(bodies)),
+      joints_(std::move(joints)),
+      joint_states_(joints_.size()) {
   Impl& m = *impl_;
   m.world.setGravity(btVector3(0, 0, 0));  // gravity is kicked with the contact forces
   m.world.getSolverInfo().m_numIterations = 50;
@@ -275,7 +278,7 @@ void RigidBodies::apply_hard_stops() {
       const double impulse = u / (inv_a + inv_b);  // reduced mass times the closing speed
       b->applyCentralImpulse(bt(-impulse * p.axis));
       if (a) a->applyCentralImpulse(bt(impulse * p.axis));
-      ++hard_stops_;
+      ++joint_states_[j].hard_stops;
     }
   }
 }
@@ -318,6 +321,24 @@ Vec3 RigidBodies::angular_momentum() const {
   for (std::size_t b = 0; b < size(); ++b)
     l += com(b).cross(specs_[b].mass * velocity(b)) + inertia_world(b) * spin(b);
   return l;
+}
+
+std::int64_t RigidBodies::hard_stops() const {
+  std::int64_t n = 0;
+  for (const JointState& j : joint_states_) n += j.hard_stops;
+  return n;
+}
+
+void BodyState::serialize(StateArchive& ar) {
+  ar.field("position", com, "m");  // of the centre of mass
+  // Bullet's basis of the principal frame: world from principal axes (columns)
+  ar.field("orientation", basis, "1");
+  ar.field("velocity", velocity, "m/s");
+  ar.field("spin", spin, "rad/s");
+}
+
+void JointState::serialize(StateArchive& ar) {
+  ar.field("hard_stops", hard_stops, "1");
 }
 
 BodyState RigidBodies::state(std::size_t b) const {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/state_archive.hpp"
 #include "core/types.hpp"
 
 namespace regolith {
@@ -69,6 +70,15 @@ struct BodyState {
   Vec3 com;
   Mat3 basis;  // Bullet's orientation of the principal frame (world from principal axes)
   Vec3 velocity, spin;
+
+  void serialize(StateArchive& ar);  // a checkpoint's /bodies/NAME
+};
+
+// State of one joint beyond its bodies' (Bullet keeps no warm-started impulses for joints).
+struct JointState {
+  std::int64_t hard_stops = 0;  // inelastic stop collisions of a prismatic joint so far
+
+  void serialize(StateArchive& ar);  // a checkpoint's /joints/NAME
 };
 
 class RigidBodies {
@@ -104,21 +114,22 @@ class RigidBodies {
   double extension(std::size_t j) const;
   double extension_rate(std::size_t j) const;
 
-  double kinetic_energy() const;                   // J
-  Vec3 momentum() const;                           // kg m/s
-  Vec3 angular_momentum() const;                   // kg m^2/s about the world origin
-  int hard_stops() const { return hard_stops_; }   // inelastic stop collisions so far
-  void set_hard_stops(int n) { hard_stops_ = n; }  // restart
+  double kinetic_energy() const;    // J
+  Vec3 momentum() const;            // kg m/s
+  Vec3 angular_momentum() const;    // kg m^2/s about the world origin
+  std::int64_t hard_stops() const;  // inelastic stop collisions so far, all joints
 
   BodyState state(std::size_t b) const;
   void set_state(std::size_t b, const BodyState& s);
+  const JointState& joint_state(std::size_t j) const { return joint_states_[j]; }
+  void set_joint_state(std::size_t j, const JointState& s) { joint_states_[j] = s; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::vector<BodySpec> specs_;
   std::vector<JointSpec> joints_;
-  int hard_stops_ = 0;
+  std::vector<JointState> joint_states_;  // (joints)
 };
 
 }  // namespace regolith

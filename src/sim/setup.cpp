@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "io/checkpoint.hpp"
 #include "walls/mesh_contact.hpp"
 
 namespace regolith {
@@ -252,9 +251,12 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
             s.bed.settle_time_max, ke, threshold);
       start = settle.checkpoint(fingerprint);
       // grains fall and mix while settling: put them back in spatial order for the run
-      sort_spatially(start.particles, start.skin, start.row_start, start.partner, start.history);
-      start.reference_position = start.particles.position;
+      sort_spatially(start.particles, start.skin, start.pairs.row_start, start.pairs.partner,
+                     start.pairs.history);
+      start.pairs.reference_position = start.particles.position;
       start.walls.clear();  // their slots are stale; the run rebuilds the wall lists
+      start.meshes.clear();
+      start.groups.clear();
       grains = start.particles;
       have_start = true;
       for (auto& v : grains.velocity) v.setZero();
@@ -296,9 +298,9 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
     carry.step = 0;
     carry.last_rebuild_time = 0;
     carry.walls.clear();
-    const std::uint32_t end = carry.row_start.empty() ? 0 : carry.row_start.back();
-    carry.row_start.resize(grains.size() + 1, end);
-    carry.reference_position = grains.position;
+    const std::uint32_t end = carry.pairs.row_start.empty() ? 0 : carry.pairs.row_start.back();
+    carry.pairs.row_start.resize(grains.size() + 1, end);
+    carry.pairs.reference_position = grains.position;
     out.sim->restore(carry);
     out.sim->initialize();
   } else {

@@ -397,38 +397,6 @@ double Simulation::kinetic_energy() const {
   return e;
 }
 
-namespace {
-constexpr std::size_t kBodyStateDoubles = 3 + 9 + 3 + 3 + 3 + 3 + 3 + 3 + 3 + 9;
-constexpr std::size_t kSlotDoubles = 11;  // normal xyz, then the ContactHistory fields
-
-// Contact slots of mesh or group lists as flat doubles, kSlotDoubles per slot, and back into
-// rows already sized (`in` has been checked to hold rows.size() rows of K slots).
-template <std::size_t K>
-void put_slots(const std::vector<std::array<MeshContactSlot, K>>& rows, std::vector<double>& out) {
-  for (const auto& row : rows)
-    for (const MeshContactSlot& q : row) {
-      const ContactHistory& h = q.history;
-      out.insert(out.end(),
-                 {q.normal.x(), q.normal.y(), q.normal.z(), h.tangential_spring.x(),
-                  h.tangential_spring.y(), h.tangential_spring.z(), h.rolling_spring.x(),
-                  h.rolling_spring.y(), h.rolling_spring.z(), h.twisting_spring, h.closing_speed});
-    }
-}
-template <std::size_t K>
-void get_slots(const std::vector<double>& in, std::vector<std::array<MeshContactSlot, K>>& rows) {
-  const double* q = in.data();
-  for (auto& row : rows)
-    for (MeshContactSlot& slot : row) {
-      slot.normal = Vec3(q[0], q[1], q[2]);
-      slot.history.tangential_spring = Vec3(q[3], q[4], q[5]);
-      slot.history.rolling_spring = Vec3(q[6], q[7], q[8]);
-      slot.history.twisting_spring = q[9];
-      slot.history.closing_speed = q[10];
-      q += kSlotDoubles;
-    }
-}
-}  // namespace
-
 CheckpointState Simulation::checkpoint(const std::string& scenario_toml) const {
   CheckpointState s;
   s.time = time_;
@@ -438,149 +406,57 @@ CheckpointState Simulation::checkpoint(const std::string& scenario_toml) const {
   s.particles = grains;
   s.skin = settings_.skin;
   s.last_rebuild_time = last_rebuild_time_;
-  s.extra["lists/wall_list_drift"] = {wall_list_drift_};
-  s.reference_position = neighbours_.reference_position;
-  s.row_start = neighbours_.row_start;
-  s.partner = neighbours_.partner;
-  s.history = neighbours_.history;
-  s.walls.resize(walls.size());
+  s.wall_list_drift = wall_list_drift_;
+  s.pairs = neighbours_;
   for (std::size_t w = 0; w < walls.size(); ++w) {
-    s.walls[w].wall_name = walls[w].name;
-    s.walls[w].grain = wall_lists_[w].grain;
-    s.walls[w].history = wall_lists_[w].history;
-    if (walls[w].shape != WallShape::kMesh) continue;
-    // mesh candidate lists and contact slots, as flat doubles (indices are exact in a double)
-    const MeshContactList& m = mesh_lists_[w];
-    const std::string key = "mesh/" + walls[w].name + "/";
-    s.extra[key + "grain"].assign(m.grain.begin(), m.grain.end());
-    s.extra[key + "cand_start"].assign(m.cand_start.begin(), m.cand_start.end());
-    s.extra[key + "cand"].assign(m.cand.begin(), m.cand.end());
-    put_slots(m.slots, s.extra[key + "slots"]);
+    s.walls.push_back({walls[w].name, wall_lists_[w]});
+    if (walls[w].shape == WallShape::kMesh) s.meshes.push_back({walls[w].name, mesh_lists_[w]});
   }
-  for (std::size_t g = 0; g < groups_.size(); ++g) {
-    // group candidate lists and contact slots, under the name of the group's first wall
-    const GroupContactList& l = group_lists_[g];
-    const std::string key = "group/" + walls[groups_[g].walls.front()].name + "/";
-    s.extra[key + "grain"].assign(l.grain.begin(), l.grain.end());
-    s.extra[key + "member_start"].assign(l.member_start.begin(), l.member_start.end());
-    s.extra[key + "member"].assign(l.member.begin(), l.member.end());
-    put_slots(l.slots, s.extra[key + "slots"]);
-  }
-  if (bodies_) {
-    // per body: pose, velocities, the last pass's forces and the pose at the last rebuild
-    std::vector<double>& b = s.extra["bodies/state"];
-    auto push = [&](const auto& m) { b.insert(b.end(), m.data(), m.data() + m.size()); };
-    for (std::size_t k = 0; k < bodies_->size(); ++k) {
-      const BodyState st = bodies_->state(k);
-      push(st.com);
-      push(st.basis);
-      push(st.velocity);
-      push(st.spin);
-      push(body_force_[k]);
-      push(body_torque_[k]);
-      push(diag_.body_force[k]);
-      push(diag_.body_torque[k]);
-      push(body_com_ref_[k]);
-      push(body_rot_ref_[k]);
-    }
-    s.extra["bodies/hard_stops"] = {double(bodies_->hard_stops())};
-  }
+  for (std::size_t g = 0; g < groups_.size(); ++g)
+    s.groups.push_back({walls[groups_[g].walls.front()].name, group_lists_[g]});
+  for (std::size_t k = 0; bodies_ && k < bodies_->size(); ++k)
+    s.bodies.push_back({bodies_->spec(k).name,
+                        {bodies_->state(k), body_force_[k], body_torque_[k], diag_.body_force[k],
+                         diag_.body_torque[k], body_com_ref_[k], body_rot_ref_[k]}});
+  for (std::size_t j = 0; bodies_ && j < bodies_->joints().size(); ++j)
+    s.joints.push_back({bodies_->joints()[j].name, bodies_->joint_state(j)});
   return s;
 }
 
-bool Simulation::restore_bodies_and_meshes(const CheckpointState& s) {
-  bool ok = true;
+bool Simulation::restore_lists_and_bodies(const CheckpointState& s) {
+  // each mesh, group, body and joint by its name, in order; the indices must fit this run's
+  // grains, meshes and groups (an edited file under the same name does not)
+  std::size_t mesh = 0;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     if (walls[w].shape != WallShape::kMesh) continue;
-    const std::string key = "mesh/" + walls[w].name + "/";
-    auto get = [&](const char* k) -> const std::vector<double>* {
-      auto it = s.extra.find(key + k);
-      return it == s.extra.end() ? nullptr : &it->second;
-    };
-    const auto *grain = get("grain"), *start = get("cand_start"), *cand = get("cand"),
-               *slots = get("slots");
-    if (!grain || !start || !cand || !slots || start->size() != grain->size() + 1 ||
-        slots->size() != grain->size() * kMaxMeshContacts * kSlotDoubles || start->front() != 0 ||
-        start->back() != double(cand->size())) {
-      ok = false;
-      continue;
-    }
-    // the indices must fit this run's grains and this mesh (an edited file under the same name)
-    const double n_tri = double(walls[w].mesh->mesh.triangles.size());
-    bool fits = std::is_sorted(start->begin(), start->end());
-    for (double g : *grain) fits = fits && g >= 0 && g < double(grains.size());
-    for (double c : *cand) fits = fits && c >= 0 && c < n_tri;
-    if (!fits) {
-      ok = false;
-      continue;
-    }
-    MeshContactList& m = mesh_lists_[w];
-    m.grain.assign(grain->begin(), grain->end());
-    m.cand_start.assign(start->begin(), start->end());
-    m.cand.assign(cand->begin(), cand->end());
-    m.slots.resize(m.grain.size());
-    get_slots(*slots, m.slots);
-  }
-  if (bodies_) {
-    auto it = s.extra.find("bodies/state");
-    if (it == s.extra.end() || it->second.size() != bodies_->size() * kBodyStateDoubles)
+    if (mesh >= s.meshes.size() || s.meshes[mesh].name != walls[w].name ||
+        !s.meshes[mesh].state.fits(grains.size(), walls[w].mesh->mesh.triangles.size()))
       return false;
-    const double* q = it->second.data();
-    auto vec = [&]() {
-      const Vec3 v(q[0], q[1], q[2]);
-      q += 3;
-      return v;
-    };
-    auto mat = [&]() {
-      Mat3 m = Eigen::Map<const Mat3>(q);  // column-major, as written
-      q += 9;
-      return m;
-    };
-    for (std::size_t k = 0; k < bodies_->size(); ++k) {
-      BodyState st;
-      st.com = vec();
-      st.basis = mat();
-      st.velocity = vec();
-      st.spin = vec();
-      bodies_->set_state(k, st);
-      body_force_[k] = vec();
-      body_torque_[k] = vec();
-      diag_.body_force[k] = vec();
-      diag_.body_torque[k] = vec();
-      body_com_ref_[k] = vec();
-      body_rot_ref_[k] = mat();
-    }
-    auto hs = s.extra.find("bodies/hard_stops");
-    if (hs != s.extra.end() && hs->second.size() == 1) bodies_->set_hard_stops(int(hs->second[0]));
+    mesh_lists_[w] = s.meshes[mesh++].state;
   }
-  return ok;
-}
-
-bool Simulation::restore_groups(const CheckpointState& s) {
-  group_lists_.assign(groups_.size(), {});
+  if (mesh != s.meshes.size() || s.groups.size() != groups_.size()) return false;
   for (std::size_t g = 0; g < groups_.size(); ++g) {
-    const std::string key = "group/" + walls[groups_[g].walls.front()].name + "/";
-    auto get = [&](const char* k) -> const std::vector<double>* {
-      auto it = s.extra.find(key + k);
-      return it == s.extra.end() ? nullptr : &it->second;
-    };
-    const auto *grain = get("grain"), *start = get("member_start"), *member = get("member"),
-               *slots = get("slots");
-    if (!grain || !start || !member || !slots || start->size() != grain->size() + 1 ||
-        slots->size() != grain->size() * kMaxGroupContacts * kSlotDoubles || start->front() != 0 ||
-        start->back() != double(member->size()))
+    if (s.groups[g].name != walls[groups_[g].walls.front()].name ||
+        !s.groups[g].state.fits(grains.size(), groups_[g].walls.size()))
       return false;
-    // the indices must fit this run's grains and this group (another group under the same name)
-    bool fits = std::is_sorted(start->begin(), start->end());
-    for (double i : *grain) fits = fits && i >= 0 && i < double(grains.size());
-    for (double m : *member) fits = fits && m >= 0 && m < double(groups_[g].walls.size());
-    if (!fits) return false;
-    GroupContactList& l = group_lists_[g];
-    l.grain.assign(grain->begin(), grain->end());
-    l.member_start.assign(start->begin(), start->end());
-    l.member.assign(member->begin(), member->end());
-    l.slots.resize(l.grain.size());
-    get_slots(*slots, l.slots);
+    group_lists_[g] = s.groups[g].state;
+  }
+  const std::size_t nb = bodies_ ? bodies_->size() : 0, nj = bodies_ ? bodies_->joints().size() : 0;
+  if (s.bodies.size() != nb || s.joints.size() != nj) return false;
+  for (std::size_t k = 0; k < nb; ++k) {
+    if (s.bodies[k].name != bodies_->spec(k).name) return false;
+    const BodyRecord& b = s.bodies[k].state;
+    bodies_->set_state(k, b.motion);
+    body_force_[k] = b.force;
+    body_torque_[k] = b.torque;
+    diag_.body_force[k] = b.contact_force;
+    diag_.body_torque[k] = b.contact_torque;
+    body_com_ref_[k] = b.com_at_rebuild;
+    body_rot_ref_[k] = b.rotation_at_rebuild;
+  }
+  for (std::size_t j = 0; j < nj; ++j) {
+    if (s.joints[j].name != bodies_->joints()[j].name) return false;
+    bodies_->set_joint_state(j, s.joints[j].state);
   }
   return true;
 }
@@ -593,31 +469,25 @@ void Simulation::restore(const CheckpointState& s) {
   time_ = s.time;
   step_index_ = s.step;
   last_rebuild_time_ = s.last_rebuild_time;
-  auto drift = s.extra.find("lists/wall_list_drift");
-  wall_list_drift_ = drift != s.extra.end() && drift->second.size() == 1 ? drift->second[0] : 0.0;
+  wall_list_drift_ = s.wall_list_drift;
   neighbours_.configure(grains.radius, settings_.skin);
-  neighbours_.reference_position = s.reference_position;
-  neighbours_.row_start = s.row_start;
-  neighbours_.partner = s.partner;
-  neighbours_.history = s.history;
+  static_cast<PairList&>(neighbours_) = s.pairs;
   neighbours_.assign_slabs();
   move_walls();
   wall_lists_.assign(walls.size(), {});
+  mesh_lists_.assign(walls.size(), {});
+  group_lists_.assign(groups_.size(), {});
   bool walls_match = s.walls.size() == walls.size();
   for (std::size_t w = 0; walls_match && w < walls.size(); ++w)
-    walls_match = s.walls[w].wall_name == walls[w].name;
-  mesh_lists_.assign(walls.size(), {});
-  if (walls_match && bodies_ && s.extra.count("bodies/state") == 0)
+    walls_match = s.walls[w].name == walls[w].name;
+  if (walls_match && bodies_ && s.bodies.empty())
     walls_match = false;  // a bed checkpoint reused under bodies: the bodies start afresh
   if (walls_match) {
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-      wall_lists_[w].grain = s.walls[w].grain;
-      wall_lists_[w].history = s.walls[w].history;
-    }
-    if (!restore_bodies_and_meshes(s) || !restore_groups(s))
-      throw InputError("checkpoint", "extra", "",
-                       "the checkpoint's mesh or wall-group contact lists or body states do not "
-                       "fit this scenario's mesh walls, wall groups and bodies");
+    for (std::size_t w = 0; w < walls.size(); ++w) wall_lists_[w] = s.walls[w].state;
+    if (!restore_lists_and_bodies(s))
+      throw InputError("checkpoint", "lists", "",
+                       "the checkpoint's mesh or wall-group contact lists, bodies or joints do "
+                       "not fit this scenario's mesh walls, wall groups, bodies and joints");
     move_walls();  // bodies' walls to the restored poses
   } else {
     // A bed reused under other walls: grain-grain history is kept, wall lists start afresh.

@@ -13,8 +13,8 @@
 #include "granular/material.hpp"
 #include "granular/neighbour_list.hpp"
 #include "granular/particles.hpp"
-#include "io/checkpoint.hpp"
 #include "rigid/rigid_bodies.hpp"
+#include "sim/checkpoint_state.hpp"
 #include "sim/force_passes.hpp"
 #include "walls/wall.hpp"
 #include "walls/wall_contacts.hpp"
@@ -108,8 +108,7 @@ class Simulation {
   void group_pass(std::size_t group, const PassContext& ctx);
   double body_wall_displacement() const;  // m, bound on how far a body's wall moved since rebuild
   void mark_body_poses();
-  bool restore_bodies_and_meshes(const CheckpointState& state);
-  bool restore_groups(const CheckpointState& state);
+  bool restore_lists_and_bodies(const CheckpointState& state);
   void rebuild_wall_and_group_lists();
 
   SimulationSettings settings_;

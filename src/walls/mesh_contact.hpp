@@ -94,6 +94,12 @@ struct MeshContactList {
   std::vector<std::uint32_t> cand_start;                             // (k+1) CSR into cand
   std::vector<std::uint32_t> cand;                                   // triangle indices
   std::vector<std::array<MeshContactSlot, kMaxMeshContacts>> slots;  // (k)
+
+  // A checkpoint's /lists/meshes/NAME (walls/wall_contacts.cpp, beside the list's rebuild).
+  void serialize(StateArchive& ar);
+  // Whether it is a CSR list whose indices fit a run of `grains` grains and a mesh of
+  // `triangles` triangles.
+  bool fits(std::size_t grains, std::size_t triangles) const;
 };
 
 }  // namespace regolith

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace regolith {
@@ -23,7 +24,76 @@ void carry_by_grain(const std::vector<std::uint32_t>& from_grain, const std::vec
   }
 }
 
+// Contact slots, K per listed grain: the normal of each slot's last step (zero: free) and its
+// history, as (k,K,3) and (k,K,...) fields.
+template <std::size_t K>
+void serialize_slots(StateArchive& ar, std::vector<std::array<MeshContactSlot, K>>& rows,
+                     const char* normal_unit) {
+  std::vector<Vec3> normal;
+  std::vector<ContactHistory> history;
+  for (const auto& row : rows)
+    for (const MeshContactSlot& q : row) {
+      normal.push_back(q.normal);
+      history.push_back(q.history);
+    }
+  ar.field("slot_normal", normal, normal_unit, K);
+  serialize_history(ar, history, K);
+  if (!ar.reading()) return;
+  if (history.size() != normal.size()) ar.fail("slot_normal and history differ in length");
+  rows.resize(normal.size() / K);
+  for (std::size_t i = 0; i < normal.size(); ++i) rows[i / K][i % K] = {normal[i], history[i]};
+}
+
+// Whether grain (ascending) and start are a CSR list over `entries` entries.
+bool is_csr(const std::vector<std::uint32_t>& grain, const std::vector<std::uint32_t>& start,
+            std::size_t entries) {
+  if (grain.empty() && start.empty()) return entries == 0;
+  return start.size() == grain.size() + 1 && start.front() == 0 && start.back() == entries &&
+         std::is_sorted(start.begin(), start.end()) &&
+         std::adjacent_find(grain.begin(), grain.end(), std::greater_equal<>()) == grain.end();
+}
+
+bool grains_below(const std::vector<std::uint32_t>& grain, std::size_t n) {
+  return grain.empty() || grain.back() < n;  // ascending
+}
+
 }  // namespace
+
+void WallContactList::serialize(StateArchive& ar) {
+  ar.field("grain", grain, "1");  // grain slot, ascending
+  serialize_history(ar, history);
+  if (ar.reading() && history.size() != grain.size()) ar.fail("grain and history differ in length");
+}
+
+void MeshContactList::serialize(StateArchive& ar) {
+  ar.field("grain", grain, "1");            // grain slot, ascending
+  ar.field("cand_start", cand_start, "1");  // (k+1) offsets into cand
+  ar.field("cand", cand, "1");              // candidate triangle
+  serialize_slots(ar, slots, "1 (unit normal in the wall frame; zero: a free slot)");
+  if (ar.reading() && (!is_csr(grain, cand_start, cand.size()) || slots.size() != grain.size()))
+    ar.fail("grain, cand_start, cand and the slots are no CSR list");
+}
+
+bool MeshContactList::fits(std::size_t grains, std::size_t triangles) const {
+  return is_csr(grain, cand_start, cand.size()) && slots.size() == grain.size() &&
+         grains_below(grain, grains) &&
+         std::all_of(cand.begin(), cand.end(), [&](std::uint32_t t) { return t < triangles; });
+}
+
+void GroupContactList::serialize(StateArchive& ar) {
+  ar.field("grain", grain, "1");                // grain slot, ascending
+  ar.field("member_start", member_start, "1");  // (k+1) offsets into member
+  ar.field("member", member, "1");              // position of the wall in the group
+  serialize_slots(ar, slots, "1 (unit normal in the frame of the group's first wall; zero: free)");
+  if (ar.reading() && (!is_csr(grain, member_start, member.size()) || slots.size() != grain.size()))
+    ar.fail("grain, member_start, member and the slots are no CSR list");
+}
+
+bool GroupContactList::fits(std::size_t grains, std::size_t members) const {
+  return is_csr(grain, member_start, member.size()) && slots.size() == grain.size() &&
+         grains_below(grain, grains) &&
+         std::all_of(member.begin(), member.end(), [&](std::uint16_t m) { return m < members; });
+}
 
 void rebuild_wall_lists(const Particles& p, const std::vector<Wall>& walls, double skin,
                         std::vector<WallContactList>& lists, int threads) {

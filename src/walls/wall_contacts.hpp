@@ -16,6 +16,8 @@ namespace regolith {
 struct WallContactList {
   std::vector<std::uint32_t> grain;     // (k) grain slots, ascending
   std::vector<ContactHistory> history;  // (k)
+
+  void serialize(StateArchive& ar);  // a checkpoint's /lists/walls/NAME
 };
 
 // Rebuilds the candidate lists of every mesh wall (lists[w] stays empty for other walls): the

@@ -76,6 +76,12 @@ struct GroupContactList {
   std::vector<std::uint32_t> member_start;                            // (k+1) CSR into member
   std::vector<std::uint16_t> member;                                  // positions in the group
   std::vector<std::array<MeshContactSlot, kMaxGroupContacts>> slots;  // (k)
+
+  // A checkpoint's /lists/groups/NAME (walls/wall_contacts.cpp, beside the list's rebuild).
+  void serialize(StateArchive& ar);
+  // Whether it is a CSR list whose indices fit a run of `grains` grains and a group of
+  // `members` walls.
+  bool fits(std::size_t grains, std::size_t members) const;
 };
 
 }  // namespace regolith

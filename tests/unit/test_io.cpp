@@ -20,6 +20,7 @@
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_output.hpp"
+#include "sim/checkpoint_state.hpp"
 
 namespace regolith {
 namespace {
@@ -422,23 +423,55 @@ CheckpointState some_state() {
   s.particles.torque[3] = Vec3(1e-20, -1e20, 0.1);
   s.skin = 2.5e-4;
   s.last_rebuild_time = 0.29999999999999993;
-  s.reference_position = s.particles.position;
-  s.row_start = {0, 2, 3, 3, 3};
-  s.partner = {1, 2, 3};
-  s.history.resize(3);
-  s.history[0].tangential_spring = Vec3(1e-9, -2e-9, 3e-12);
-  s.history[1].rolling_spring = Vec3(-0.0, 4e-8, nan_payload);
-  s.history[2].twisting_spring = 1.0 / 7.0;
-  CheckpointState::WallContacts floor;
-  floor.wall_name = "floor/left.part";
-  floor.grain = {0, 3};
-  floor.history.resize(2);
-  floor.history[1].tangential_spring = Vec3(5e-7, 0, -5e-7);
-  floor.history[1].twisting_spring = -0.25;
+  s.wall_list_drift = 1e-5 / 3;
+  s.pairs.reference_position = s.particles.position;
+  s.pairs.row_start = {0, 2, 3, 3, 3};
+  s.pairs.partner = {1, 2, 3};
+  s.pairs.history.resize(3);
+  s.pairs.history[0].tangential_spring = Vec3(1e-9, -2e-9, 3e-12);
+  s.pairs.history[1].rolling_spring = Vec3(-0.0, 4e-8, nan_payload);
+  s.pairs.history[2].twisting_spring = 1.0 / 7.0;
+  s.pairs.history[2].closing_speed = -0.25;
+  Named<WallContactList> floor;
+  floor.name = "floor/left.part";
+  floor.state.grain = {0, 3};
+  floor.state.history.resize(2);
+  floor.state.history[1].tangential_spring = Vec3(5e-7, 0, -5e-7);
+  floor.state.history[1].twisting_spring = -0.25;
   s.walls.push_back(floor);
-  s.walls.push_back({"lid", {}, {}});
-  s.extra["rigid/impactor.state"] = {1.0, 2.0, nan_payload, -0.0};
-  s.extra["empty"] = {};
+  s.walls.push_back({"lid", {}});
+  s.walls.push_back({"cube", {}});
+  Named<MeshContactList> cube{"cube", {}};
+  cube.state.grain = {1, 2};
+  cube.state.cand_start = {0, 3, 4};
+  cube.state.cand = {7, 8, 11, 0};
+  cube.state.slots.resize(2);
+  cube.state.slots[1][2].normal = Vec3(0, -0.6, 0.8);
+  cube.state.slots[1][2].history.tangential_spring = Vec3(1e-7, nan_payload, -0.0);
+  cube.state.slots[1][2].history.closing_speed = 0.1 + 0.2;
+  s.meshes.push_back(cube);
+  Named<GroupContactList> box{"floor/left.part", {}};
+  box.state.grain = {3};
+  box.state.member_start = {0, 2};
+  box.state.member = {0, 1};
+  box.state.slots.resize(1);
+  box.state.slots[0][3].normal = Vec3(1, 0, 0);
+  box.state.slots[0][3].history.rolling_spring = Vec3(DBL_MAX, -DBL_MIN, 1e-300);
+  s.groups.push_back(box);
+  Named<BodyRecord> body{"impactor", {}};
+  body.state.motion.com = Vec3(1.0, 2.0, nan_payload);
+  body.state.motion.basis << 0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0 / 3.0;
+  body.state.motion.velocity = Vec3(-0.0, 1e-310, 0.7);
+  body.state.motion.spin = Vec3(3, -2, 1);
+  body.state.force = Vec3(1.0 / 7.0, 0, -9.81);
+  body.state.contact_torque = Vec3(0, 1e-20, 0);
+  body.state.com_at_rebuild = Vec3(1.0, 2.0, 2.5);
+  body.state.rotation_at_rebuild << 1, 2, 3, 4, 5, 6, 7, 8, 9;
+  s.bodies.push_back(body);
+  s.bodies.push_back({"", {}});  // unnamed, twice
+  s.bodies.push_back({"", {}});
+  s.joints.push_back({"arm", {3}});
+  s.joints.push_back({"", {0}});
   return s;
 }
 
@@ -448,14 +481,35 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
+bool same_bits(const ContactHistory& a, const ContactHistory& b) {
+  return std::memcmp(a.tangential_spring.data(), b.tangential_spring.data(), 24) == 0 &&
+         std::memcmp(a.rolling_spring.data(), b.rolling_spring.data(), 24) == 0 &&
+         std::memcmp(&a.twisting_spring, &b.twisting_spring, 8) == 0 &&
+         std::memcmp(&a.closing_speed, &b.closing_speed, 8) == 0;
+}
+
 bool same_bits(const std::vector<ContactHistory>& a, const std::vector<ContactHistory>& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::memcmp(a[i].tangential_spring.data(), b[i].tangential_spring.data(), 24) != 0 ||
-        std::memcmp(a[i].rolling_spring.data(), b[i].rolling_spring.data(), 24) != 0 ||
-        std::memcmp(&a[i].twisting_spring, &b[i].twisting_spring, 8) != 0)
-      return false;
+    if (!same_bits(a[i], b[i])) return false;
   return true;
+}
+
+template <std::size_t K>
+bool same_bits(const std::vector<std::array<MeshContactSlot, K>>& a,
+               const std::vector<std::array<MeshContactSlot, K>>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t k = 0; k < K; ++k)
+      if (std::memcmp(a[i][k].normal.data(), b[i][k].normal.data(), 24) != 0 ||
+          !same_bits(a[i][k].history, b[i][k].history))
+        return false;
+  return true;
+}
+
+template <class M>
+bool same_bits(const M& a, const M& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(M)) == 0;
 }
 
 TEST_F(IoTest, CheckpointRoundTripIsBitIdentical) {
@@ -486,20 +540,48 @@ TEST_F(IoTest, CheckpointRoundTripIsBitIdentical) {
   EXPECT_EQ(a.material, b.material);
   EXPECT_EQ(a.id, b.id);
 
-  EXPECT_TRUE(same_bits(r.reference_position, s.reference_position));
-  EXPECT_EQ(r.row_start, s.row_start);
-  EXPECT_EQ(r.partner, s.partner);
-  EXPECT_TRUE(same_bits(r.history, s.history));
+  EXPECT_EQ(std::memcmp(&r.wall_list_drift, &s.wall_list_drift, 8), 0);
+  EXPECT_TRUE(same_bits(r.pairs.reference_position, s.pairs.reference_position));
+  EXPECT_EQ(r.pairs.row_start, s.pairs.row_start);
+  EXPECT_EQ(r.pairs.partner, s.pairs.partner);
+  EXPECT_TRUE(same_bits(r.pairs.history, s.pairs.history));
   ASSERT_EQ(r.walls.size(), s.walls.size());
   for (std::size_t i = 0; i < s.walls.size(); ++i) {
-    EXPECT_EQ(r.walls[i].wall_name, s.walls[i].wall_name);
-    EXPECT_EQ(r.walls[i].grain, s.walls[i].grain);
-    EXPECT_TRUE(same_bits(r.walls[i].history, s.walls[i].history));
+    EXPECT_EQ(r.walls[i].name, s.walls[i].name);
+    EXPECT_EQ(r.walls[i].state.grain, s.walls[i].state.grain);
+    EXPECT_TRUE(same_bits(r.walls[i].state.history, s.walls[i].state.history));
   }
-  ASSERT_EQ(r.extra.size(), s.extra.size());
-  for (const auto& [name, values] : s.extra) {
-    ASSERT_EQ(r.extra.count(name), 1u) << name;
-    EXPECT_TRUE(same_bits(r.extra.at(name), values)) << name;
+  ASSERT_EQ(r.meshes.size(), 1u);
+  EXPECT_EQ(r.meshes[0].name, "cube");
+  EXPECT_EQ(r.meshes[0].state.grain, s.meshes[0].state.grain);
+  EXPECT_EQ(r.meshes[0].state.cand_start, s.meshes[0].state.cand_start);
+  EXPECT_EQ(r.meshes[0].state.cand, s.meshes[0].state.cand);
+  EXPECT_TRUE(same_bits(r.meshes[0].state.slots, s.meshes[0].state.slots));
+  ASSERT_EQ(r.groups.size(), 1u);
+  EXPECT_EQ(r.groups[0].name, s.groups[0].name);
+  EXPECT_EQ(r.groups[0].state.grain, s.groups[0].state.grain);
+  EXPECT_EQ(r.groups[0].state.member_start, s.groups[0].state.member_start);
+  EXPECT_EQ(r.groups[0].state.member, s.groups[0].state.member);
+  EXPECT_TRUE(same_bits(r.groups[0].state.slots, s.groups[0].state.slots));
+  ASSERT_EQ(r.bodies.size(), s.bodies.size());
+  for (std::size_t i = 0; i < s.bodies.size(); ++i) {
+    const BodyRecord &a = r.bodies[i].state, &b = s.bodies[i].state;
+    EXPECT_EQ(r.bodies[i].name, s.bodies[i].name);
+    EXPECT_TRUE(same_bits(a.motion.com, b.motion.com));
+    EXPECT_TRUE(same_bits(a.motion.basis, b.motion.basis));
+    EXPECT_TRUE(same_bits(a.motion.velocity, b.motion.velocity));
+    EXPECT_TRUE(same_bits(a.motion.spin, b.motion.spin));
+    EXPECT_TRUE(same_bits(a.force, b.force));
+    EXPECT_TRUE(same_bits(a.torque, b.torque));
+    EXPECT_TRUE(same_bits(a.contact_force, b.contact_force));
+    EXPECT_TRUE(same_bits(a.contact_torque, b.contact_torque));
+    EXPECT_TRUE(same_bits(a.com_at_rebuild, b.com_at_rebuild));
+    EXPECT_TRUE(same_bits(a.rotation_at_rebuild, b.rotation_at_rebuild));
+  }
+  ASSERT_EQ(r.joints.size(), s.joints.size());
+  for (std::size_t i = 0; i < s.joints.size(); ++i) {
+    EXPECT_EQ(r.joints[i].name, s.joints[i].name);
+    EXPECT_EQ(r.joints[i].state.hard_stops, s.joints[i].state.hard_stops);
   }
 }
 
@@ -509,7 +591,7 @@ TEST_F(IoTest, EmptyCheckpointRoundTrips) {
   const CheckpointState r = read_checkpoint(dir_ / "empty.h5");
   EXPECT_EQ(r.particles.size(), 0u);
   EXPECT_TRUE(r.walls.empty());
-  EXPECT_TRUE(r.extra.empty());
+  EXPECT_TRUE(r.bodies.empty());
   EXPECT_EQ(r.threads, 1);
 }
 
@@ -571,7 +653,7 @@ TEST_F(IoTest, CorruptedCheckpointDataIsRefused) {
   {
     const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     ASSERT_GE(f, 0);
-    const hid_t d = H5Dopen2(f, "/particles/radius", H5P_DEFAULT);
+    const hid_t d = H5Dopen2(f, "/grains/radius", H5P_DEFAULT);
     const hsize_t origin[1] = {0};
     unsigned mask = 0;
     hsize_t size = 0;
@@ -585,7 +667,7 @@ TEST_F(IoTest, CorruptedCheckpointDataIsRefused) {
   std::ofstream(path, std::ios::binary | std::ios::trunc)
       .write(bytes.data(), std::streamsize(bytes.size()));
   const std::string msg = checkpoint_error(path);
-  EXPECT_NE(msg.find("/particles/radius"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("/grains/radius"), std::string::npos) << msg;
 }
 
 }  // namespace

@@ -415,11 +415,11 @@ TEST(WallGroups, BitIdenticalForAnyThreadCountAndAcrossARestart) {
   for (int s = 0; s < n / 2; ++s) first->step();
   const fs::path path = fs::temp_directory_path() / "regolith_group_restart_test.h5";
   const CheckpointState state = first->checkpoint("test");
-  ASSERT_EQ(state.extra.count("group/floor/grain"), 1u);
-  EXPECT_EQ(state.extra.count("group/face0_body/slots"), 1u);
-  std::printf("the container's candidate list: %zu grains\n",
-              state.extra.at("group/floor/grain").size());
-  EXPECT_GT(state.extra.at("group/floor/grain").size(), 256u) << "several chunks";
+  ASSERT_EQ(state.groups.size(), 2u);
+  ASSERT_EQ(state.groups[0].name, "floor");
+  EXPECT_EQ(state.groups[1].name, "face0_body");
+  std::printf("the container's candidate list: %zu grains\n", state.groups[0].state.grain.size());
+  EXPECT_GT(state.groups[0].state.grain.size(), 256u) << "several chunks";
   write_checkpoint(path, state);
   first.reset();
   auto resumed = make(2);
@@ -430,7 +430,7 @@ TEST(WallGroups, BitIdenticalForAnyThreadCountAndAcrossARestart) {
 
   // a checkpoint without the group lists does not fit these walls
   CheckpointState stripped = state;
-  stripped.extra.erase("group/floor/member");
+  stripped.groups[0].state.member.clear();
   EXPECT_THROW(make(2)->restore(stripped), InputError);
 }
 

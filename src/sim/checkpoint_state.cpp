@@ -1,0 +1,57 @@
+#include "sim/checkpoint_state.hpp"
+
+#include "io/checkpoint.hpp"
+
+namespace regolith {
+
+void BodyRecord::serialize(StateArchive& ar) {
+  motion.serialize(ar);
+  ar.field("force", force, "N");
+  ar.field("torque", torque, "N m");
+  ar.field("contact_force", contact_force, "N");
+  ar.field("contact_torque", contact_torque, "N m");
+  ar.field("position_at_rebuild", com_at_rebuild, "m");
+  ar.field("rotation_at_rebuild", rotation_at_rebuild, "1");
+}
+
+void CheckpointState::serialize(StateArchive& ar) {
+  ar.field("time", time, "s");
+  ar.field("step", step, "1");
+  ar.field("scenario", scenario_toml);
+  std::int64_t thread_count = threads;
+  ar.field("threads", thread_count, "1");
+  threads = int(thread_count);
+  {
+    ArchiveGroup g(ar, "grains");
+    particles.serialize(ar);
+  }
+  {
+    ArchiveGroup g(ar, "lists");
+    ar.field("skin", skin, "m");
+    ar.field("last_rebuild_time", last_rebuild_time, "s");
+    ar.field("wall_list_drift", wall_list_drift, "m");
+    {
+      ArchiveGroup p(ar, "pairs");
+      pairs.serialize(ar);
+    }
+    serialize_named(ar, "walls", walls);
+    serialize_named(ar, "meshes", meshes);
+    serialize_named(ar, "groups", groups);
+  }
+  serialize_named(ar, "bodies", bodies);
+  serialize_named(ar, "joints", joints);
+}
+
+void write_checkpoint(const std::filesystem::path& path, const CheckpointState& state) {
+  // serialize() only reads the fields when the archive writes
+  write_checkpoint_file(
+      path, [&](StateArchive& ar) { const_cast<CheckpointState&>(state).serialize(ar); });
+}
+
+CheckpointState read_checkpoint(const std::filesystem::path& path) {
+  CheckpointState state;
+  read_checkpoint_file(path, [&](StateArchive& ar) { state.serialize(ar); });
+  return state;
+}
+
+}  // namespace regolith
