@@ -645,6 +645,156 @@ TEST_F(IoTest, ForeignAndMissingFilesAreRefused) {
   EXPECT_NE(msg.find("regolith_checkpoint_version"), std::string::npos) << msg;
 }
 
+// The element type of a dataset, as one of the archive's storage types ("f64", "i64", "u32",
+// "u16", "string"), or "?".
+std::string type_of(hid_t file, const char* path) {
+  const hid_t d = H5Dopen2(file, path, H5P_DEFAULT);
+  EXPECT_GE(d, 0) << path;
+  if (d < 0) return "<missing>";
+  const hid_t t = H5Dget_type(d);
+  std::string name = "?";
+  if (H5Tget_class(t) == H5T_STRING) name = "string";
+  for (const auto& [id, n] : {std::pair{H5T_IEEE_F64LE, "f64"}, std::pair{H5T_STD_I64LE, "i64"},
+                              std::pair{H5T_STD_U32LE, "u32"}, std::pair{H5T_STD_U16LE, "u16"}})
+    if (H5Tequal(t, id) > 0) name = n;
+  H5Tclose(t);
+  H5Dclose(d);
+  return name;
+}
+
+// Every part of the state is a group, every field a dataset with its name, element type, shape
+// and unit; no positional arrays (the layout of docs/output.md).
+TEST_F(IoTest, CheckpointHasNamedTypedDatasetsWithUnits) {
+  const fs::path path = dir_ / "state.h5";
+  write_checkpoint(path, some_state());
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  struct Expected {
+    const char* path;
+    const char* type;
+    std::vector<hsize_t> dims;
+    const char* unit;
+  };
+  const std::vector<Expected> expected = {
+      {"/time", "f64", {}, "s"},
+      {"/step", "i64", {}, "1"},
+      {"/threads", "i64", {}, "1"},
+      {"/scenario", "string", {}, ""},
+      {"/grains/position", "f64", {4, 3}, "m"},
+      {"/grains/velocity", "f64", {4, 3}, "m/s"},
+      {"/grains/spin", "f64", {4, 3}, "rad/s"},
+      {"/grains/force", "f64", {4, 3}, "N"},
+      {"/grains/torque", "f64", {4, 3}, "N m"},
+      {"/grains/radius", "f64", {4}, "m"},
+      {"/grains/mass", "f64", {4}, "kg"},
+      {"/grains/inv_inertia", "f64", {4}, "1/(kg m^2)"},
+      {"/grains/material", "u16", {4}, "1"},
+      {"/grains/id", "i64", {4}, "1"},
+      {"/lists/skin", "f64", {}, "m"},
+      {"/lists/last_rebuild_time", "f64", {}, "s"},
+      {"/lists/wall_list_drift", "f64", {}, "m"},
+      {"/lists/pairs/row_start", "u32", {5}, "1"},
+      {"/lists/pairs/partner", "u32", {3}, "1"},
+      {"/lists/pairs/reference_position", "f64", {4, 3}, "m"},
+      {"/lists/pairs/history/tangential_spring", "f64", {3, 3}, "m"},
+      {"/lists/pairs/history/rolling_spring", "f64", {3, 3}, "m"},
+      {"/lists/pairs/history/twisting_spring", "f64", {3}, "rad"},
+      {"/lists/pairs/history/closing_speed", "f64", {3}, "m/s"},
+      {"/lists/walls/floor%2Fleft.part/name", "string", {}, ""},
+      {"/lists/walls/floor%2Fleft.part/grain", "u32", {2}, "1"},
+      {"/lists/walls/floor%2Fleft.part/history/tangential_spring", "f64", {2, 3}, "m"},
+      {"/lists/walls/lid/grain", "u32", {0}, "1"},
+      {"/lists/meshes/cube/grain", "u32", {2}, "1"},
+      {"/lists/meshes/cube/cand_start", "u32", {3}, "1"},
+      {"/lists/meshes/cube/cand", "u32", {4}, "1"},
+      {"/lists/meshes/cube/slot_normal", "f64", {2, 4, 3}, nullptr},
+      {"/lists/meshes/cube/history/closing_speed", "f64", {2, 4}, "m/s"},
+      {"/lists/groups/floor%2Fleft.part/member_start", "u32", {2}, "1"},
+      {"/lists/groups/floor%2Fleft.part/member", "u16", {2}, "1"},
+      {"/lists/groups/floor%2Fleft.part/history/rolling_spring", "f64", {1, 4, 3}, "m"},
+      {"/bodies/impactor/position", "f64", {3}, "m"},
+      {"/bodies/impactor/orientation", "f64", {3, 3}, "1"},
+      {"/bodies/impactor/velocity", "f64", {3}, "m/s"},
+      {"/bodies/impactor/spin", "f64", {3}, "rad/s"},
+      {"/bodies/impactor/force", "f64", {3}, "N"},
+      {"/bodies/impactor/contact_torque", "f64", {3}, "N m"},
+      {"/bodies/impactor/position_at_rebuild", "f64", {3}, "m"},
+      {"/bodies/impactor/rotation_at_rebuild", "f64", {3, 3}, "1"},
+      {"/bodies/#1/name", "string", {}, ""},  // unnamed bodies get their index
+      {"/bodies/#2/position", "f64", {3}, "m"},
+      {"/joints/arm/hard_stops", "i64", {}, "1"},
+      {"/joints/#1/hard_stops", "i64", {}, "1"},
+  };
+  for (const Expected& e : expected) {
+    SCOPED_TRACE(e.path);
+    ASSERT_GT(H5Lexists(f, e.path, H5P_DEFAULT), 0);
+    EXPECT_EQ(type_of(f, e.path), e.type);
+    EXPECT_EQ(dims_of(f, e.path), e.dims);
+    if (e.unit != nullptr) {
+      EXPECT_EQ(read_string_attribute(f, e.path, "unit"), e.unit);
+    }
+  }
+  // the matrix as on paper: row i of the dataset is row i of the orientation
+  const std::vector<double> m =
+      read_all<double>(f, "/bodies/impactor/orientation", H5T_NATIVE_DOUBLE);
+  EXPECT_EQ(m, (std::vector<double>{0, -1, 0, 1, 0, 0, 0, 0, 1.0 / 3.0}));
+  EXPECT_EQ(read_all<std::int64_t>(f, "/joints/arm/hard_stops", H5T_NATIVE_INT64),
+            std::vector<std::int64_t>{3});
+  EXPECT_EQ(read_string_dataset(f, "/lists/walls/floor%2Fleft.part/name").c_str(),
+            std::string("floor/left.part"));
+  // every dataset carries a unit
+  std::vector<std::string> without_unit;
+  H5Ovisit2(
+      f, H5_INDEX_NAME, H5_ITER_INC,
+      [](hid_t root, const char* name, const H5O_info_t* info, void* out) -> herr_t {
+        if (info->type == H5O_TYPE_DATASET &&
+            H5Aexists_by_name(root, name, "unit", H5P_DEFAULT) <= 0)
+          static_cast<std::vector<std::string>*>(out)->push_back(name);
+        return 0;
+      },
+      &without_unit, H5O_INFO_BASIC);
+  EXPECT_TRUE(without_unit.empty()) << without_unit.front();
+  EXPECT_LE(H5Lexists(f, "/extra", H5P_DEFAULT), 0) << "no positional blobs";
+  H5Fclose(f);
+}
+
+// A checkpoint of an older layout is refused, naming the file and the version it has.
+TEST_F(IoTest, OlderCheckpointVersionIsRefused) {
+  const fs::path path = dir_ / "old.h5";
+  {
+    const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t a = H5Acreate2(f, "regolith_checkpoint_version", H5T_STD_I32LE, space, H5P_DEFAULT,
+                               H5P_DEFAULT);
+    const int two = 2;
+    H5Awrite(a, H5T_NATIVE_INT, &two);
+    H5Aclose(a);
+    H5Sclose(space);
+    H5Fclose(f);
+  }
+  const std::string msg = checkpoint_error(path);
+  EXPECT_NE(msg.find(path.string()), std::string::npos) << msg;
+  EXPECT_NE(msg.find("checkpoint format version 2, this build reads " +
+                     std::to_string(kCheckpointVersion)),
+            std::string::npos)
+      << msg;
+}
+
+// A field missing from a checkpoint is refused, naming it.
+TEST_F(IoTest, CheckpointWithoutAFieldIsRefused) {
+  const fs::path path = dir_ / "state.h5";
+  write_checkpoint(path, some_state());
+  {
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    ASSERT_GE(H5Ldelete(f, "/bodies/impactor/orientation", H5P_DEFAULT), 0);
+    H5Fclose(f);
+  }
+  const std::string msg = checkpoint_error(path);
+  EXPECT_NE(msg.find("/bodies/impactor/orientation"), std::string::npos) << msg;
+}
+
 // One flipped bit in the particle data is caught by the Fletcher-32 checksum.
 TEST_F(IoTest, CorruptedCheckpointDataIsRefused) {
   const fs::path path = dir_ / "state.h5";

@@ -18,8 +18,11 @@ namespace {
 // With `body`: a meshed 8 mm cube on a Bullet body falls into the grains, held by a prismatic
 // joint to the world along z with a weak spring (its state must come back from the checkpoint).
 // With `intruder`: a grain 4.3x the median radius (kept out of the grid: it owns all its pairs).
+// With `brim` (and `body`): two rectangles of the body meeting at an edge, a brim sticking out
+// from a side of the cube just above its bottom and a rim up from the brim's edge, which act as
+// one surface (a wall group).
 std::unique_ptr<Simulation> make(int threads, bool body = false, bool intruder = false,
-                                 bool rebuild_every_step = false) {
+                                 bool rebuild_every_step = false, bool brim = false) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Particles p;
@@ -56,6 +59,25 @@ std::unique_ptr<Simulation> make(int threads, bool body = false, bool intruder =
     w.origin0 = Vec3(0.015, 0.015, 0.03);
     w.body = 0;
     walls.push_back(w);
+    if (brim) {
+      Wall r;
+      r.shape = WallShape::kRectangle;
+      r.body = 0;
+      r.name = "brim";
+      r.origin0 = Vec3(0.021, 0.015, 0.0265);
+      r.frame0 = Mat3::Identity();  // normal +z
+      r.half_length_1 = 0.002;
+      r.half_length_2 = 0.004;
+      walls.push_back(r);
+      r.name = "rim";
+      r.origin0 = Vec3(0.023, 0.015, 0.0295);
+      r.frame0.col(0) = Vec3::UnitY();
+      r.frame0.col(1) = Vec3::UnitZ();
+      r.frame0.col(2) = Vec3::UnitX();  // normal +x
+      r.half_length_1 = 0.004;
+      r.half_length_2 = 0.003;
+      walls.push_back(r);
+    }
     cube.name = "cube";
     cube.mass = mp.mass;
     cube.com = w.origin0 + mp.centre_of_mass;
@@ -150,6 +172,42 @@ TEST_P(Restart, BitIdenticalWithMeshBodyAndJoint) {
   EXPECT_EQ(std::memcmp(a.basis.data(), b.basis.data(), sizeof(Mat3)), 0);
   EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), sizeof(Vec3)), 0);
   EXPECT_EQ(std::memcmp(a.spin.data(), b.spin.data(), sizeof(Vec3)), 0);
+  std::filesystem::remove(path);
+}
+
+// Every part of the state through one file: grains, pair list, the wall lists, the cube's mesh
+// list, the brim's group list, the body and its joint.
+TEST_P(Restart, BitIdenticalWithMeshBodyJointAndWallGroup) {
+  const int threads = GetParam();
+  const int n = 1500;
+  auto straight = make(threads, true, false, false, true);
+  for (int s = 0; s < 2 * n; ++s) straight->step();
+
+  auto first = make(threads, true, false, false, true);
+  for (int s = 0; s < n; ++s) first->step();
+  const CheckpointState state = first->checkpoint("test");
+  ASSERT_EQ(state.meshes.size(), 1u);
+  ASSERT_EQ(state.groups.size(), 1u);
+  EXPECT_EQ(state.groups[0].name, "brim");
+  ASSERT_GT(state.groups[0].state.grain.size(), 0u) << "grains must be near the brim";
+  ASSERT_GT(state.meshes[0].state.grain.size(), 0u) << "grains must be near the cube";
+  ASSERT_EQ(state.bodies.size(), 1u);
+  ASSERT_EQ(state.joints.size(), 1u);
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("regolith_restart_group_test_" + std::to_string(threads) + ".h5");
+  write_checkpoint(path, state);
+  first.reset();
+
+  auto resumed = make(threads, true, false, false, true);
+  resumed->restore(read_checkpoint(path));
+  for (int s = 0; s < n; ++s) resumed->step();
+  expect_bit_identical(straight->grains, resumed->grains);
+  const BodyState a = straight->bodies()->state(0), b = resumed->bodies()->state(0);
+  EXPECT_EQ(std::memcmp(a.com.data(), b.com.data(), sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.basis.data(), b.basis.data(), sizeof(Mat3)), 0);
+  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.spin.data(), b.spin.data(), sizeof(Vec3)), 0);
+  EXPECT_EQ(straight->bodies()->hard_stops(), resumed->bodies()->hard_stops());
   std::filesystem::remove(path);
 }
 
