@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -58,7 +59,9 @@ std::string unescape(const std::string& key) {
   if (key == "%00") return "";
   std::string out;
   for (std::size_t i = 0; i < key.size(); ++i) {
-    if (key[i] == '%' && i + 2 < key.size()) {
+    if (key[i] == '%' && i + 2 < key.size() &&
+        std::isxdigit(static_cast<unsigned char>(key[i + 1])) &&
+        std::isxdigit(static_cast<unsigned char>(key[i + 2]))) {
       out += char(std::stoi(key.substr(i + 1, 2), nullptr, 16));
       i += 2;
     } else {
@@ -118,7 +121,6 @@ class Hdf5Writer final : public StateArchive {
     open_.pop_back();
     path_.pop_back();
   }
-  bool has(const std::string&) const override { return false; }
   std::vector<std::string> groups() const override { return {}; }
   [[noreturn]] void fail(const std::string& what) const override {
     throw std::runtime_error(io_.context + ": " + joined(path_) + ": " + what);
@@ -262,9 +264,6 @@ class Hdf5Reader final : public StateArchive {
   void leave() override {
     open_.pop_back();
     where_.pop_back();
-  }
-  bool has(const std::string& name) const override {
-    return H5Lexists(here(), escape(name).c_str(), H5P_DEFAULT) > 0;
   }
   std::vector<std::string> groups() const override {
     std::vector<std::string> keys;

@@ -67,9 +67,11 @@ struct BodyCollision {
 
 // Dynamic state of one body, for checkpoints (bit-identical restart).
 struct BodyState {
-  Vec3 com;
-  Mat3 basis;  // Bullet's orientation of the principal frame (world from principal axes)
-  Vec3 velocity, spin;
+  Vec3 com = Vec3::Zero();        // m
+  Mat3 basis = Mat3::Identity();  // Bullet's orientation of the principal frame (world from
+                                  // principal axes)
+  Vec3 velocity = Vec3::Zero();   // m/s
+  Vec3 spin = Vec3::Zero();       // rad/s
 
   void serialize(StateArchive& ar);  // a checkpoint's /bodies/NAME
 };

@@ -425,9 +425,13 @@ CheckpointState Simulation::checkpoint(const std::string& scenario_toml) const {
 
 bool Simulation::restore_lists_and_bodies(const CheckpointState& s) {
   // each mesh, group, body and joint by its name, in order; the indices must fit this run's
-  // grains, meshes and groups (an edited file under the same name does not)
+  // grains, meshes and groups (an edited file under the same name does not); the wall lists
+  // are already in place
   std::size_t mesh = 0;
   for (std::size_t w = 0; w < walls.size(); ++w) {
+    const WallContactList& l = wall_lists_[w];
+    if (l.history.size() != l.grain.size() || (!l.grain.empty() && l.grain.back() >= grains.size()))
+      return false;
     if (walls[w].shape != WallShape::kMesh) continue;
     if (mesh >= s.meshes.size() || s.meshes[mesh].name != walls[w].name ||
         !s.meshes[mesh].state.fits(grains.size(), walls[w].mesh->mesh.triangles.size()))
