@@ -11,15 +11,16 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <map>
 
 #include "../support/harness.hpp"
+#include "../support/mesh_builders.hpp"
 #include "walls/mesh_contact.hpp"
 
 namespace regolith {
 namespace {
 
 using testing::contact;
+using testing::grid_cube;
 using testing::material;
 using testing::settings;
 
@@ -33,47 +34,6 @@ Wall mesh_wall(TriangleMesh m, const char* name = "mesh") {
   w.shape = WallShape::kMesh;
   w.mesh = build_mesh_geometry(std::move(m));
   return w;
-}
-
-// Cube of side a centred at the origin, each face an n x n grid of squares split in two.
-TriangleMesh grid_cube(double a, int n) {
-  TriangleMesh m;
-  m.source = "grid_cube";
-  std::map<std::array<long, 3>, std::uint32_t> index;
-  auto vertex = [&](std::array<long, 3> k) {  // integer lattice coordinates in [0, n]
-    auto it = index.find(k);
-    if (it != index.end()) return it->second;
-    const std::uint32_t i = m.vertices.size();
-    m.vertices.emplace_back(a * (double(k[0]) / n - 0.5), a * (double(k[1]) / n - 0.5),
-                            a * (double(k[2]) / n - 0.5));
-    index[k] = i;
-    return i;
-  };
-  for (int axis = 0; axis < 3; ++axis)
-    for (int side = 0; side < 2; ++side) {
-      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-      for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) {
-          auto corner = [&](int di, int dj) {
-            std::array<long, 3> k{};
-            k[axis] = side * n;
-            k[u] = i + di;
-            k[v] = j + dj;
-            return vertex(k);
-          };
-          const std::uint32_t a00 = corner(0, 0), a10 = corner(1, 0), a11 = corner(1, 1),
-                              a01 = corner(0, 1);
-          // (u, v, axis) is right-handed: counter-clockwise in (u, v) faces +axis
-          if (side == 1) {
-            m.triangles.push_back({a00, a10, a11});
-            m.triangles.push_back({a00, a11, a01});
-          } else {
-            m.triangles.push_back({a00, a11, a10});
-            m.triangles.push_back({a00, a01, a11});
-          }
-        }
-    }
-  return m;
 }
 
 struct Trace {
