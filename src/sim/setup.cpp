@@ -93,7 +93,7 @@ void check_initial_overlaps(const Scenario& s, const Particles& p, const std::ve
     // a settled bed never saw the walls of bodies: check those against every grain
     for (std::size_t i = w.body >= 0 ? 0 : first_checked; i < p.size(); ++i) {
       double overlap = 0;
-      if (w.shape == WallShape::kMesh) {  // through the hierarchy: a mesh may be large
+      if (w.shape == WallShape::kMesh) {  // through the cell grid: a mesh may be large
         const Vec3 local = w.frame.transpose() * (p.position[i] - w.origin);
         cand.clear();
         mesh_candidates(*w.mesh, local, p.radius[i], cand);

@@ -1,10 +1,5 @@
 #include "walls/mesh_contact.hpp"
 
-#include <fcl/geometry/bvh/BVH_model.h>
-#include <fcl/geometry/shape/sphere.h>
-#include <fcl/math/bv/OBBRSS.h>
-#include <fcl/narrowphase/collision.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,10 +7,6 @@
 #include <utility>
 
 namespace regolith {
-
-struct MeshBvh {
-  fcl::BVHModel<fcl::OBBRSSd> model;
-};
 
 std::shared_ptr<const MeshGeometry> build_mesh_geometry(TriangleMesh mesh, int grain_side) {
   auto g = std::make_shared<MeshGeometry>();
@@ -74,34 +65,9 @@ std::shared_ptr<const MeshGeometry> build_mesh_geometry(TriangleMesh mesh, int g
   g->centre = 0.5 * (lo + hi);
   for (const Vec3& p : v) g->radius = std::max(g->radius, (p - g->centre).norm());
 
-  auto bvh = std::make_shared<MeshBvh>();
-  std::vector<fcl::Vector3d> pts(v.begin(), v.end());
-  std::vector<fcl::Triangle> tris;
-  tris.reserve(nt);
-  for (const auto& tri : mesh.triangles) tris.emplace_back(tri[0], tri[1], tri[2]);
-  bvh->model.beginModel(int(nt), int(nv));
-  bvh->model.addSubModel(pts, tris);
-  bvh->model.endModel();
-  bvh->model.computeLocalAABB();
-  g->bvh = std::move(bvh);
+  g->grid = build_mesh_grid(mesh);
   g->mesh = std::move(mesh);
   return g;
-}
-
-void mesh_candidates(const MeshGeometry& g, const Vec3& x, double reach,
-                     std::vector<std::uint32_t>& out) {
-  if ((x - g.centre).norm() > g.radius + reach) return;
-  const fcl::Sphered sphere(reach);
-  fcl::Transform3d at = fcl::Transform3d::Identity();
-  at.translation() = x;
-  fcl::CollisionRequestd request(std::numeric_limits<std::size_t>::max(), false);
-  fcl::CollisionResultd result;
-  fcl::collide(&g.bvh->model, fcl::Transform3d::Identity(), &sphere, at, request, result);
-  const std::size_t first = out.size();
-  for (std::size_t c = 0; c < result.numContacts(); ++c)
-    out.push_back(std::uint32_t(result.getContact(c).b1));
-  std::sort(out.begin() + first, out.end());
-  out.erase(std::unique(out.begin() + first, out.end()), out.end());
 }
 
 namespace {
@@ -158,6 +124,18 @@ Closest closest_on_mesh_triangle(const MeshGeometry& g, std::uint32_t t, const V
 
 }  // namespace
 
+void mesh_candidates(const MeshGeometry& g, const Vec3& x, double reach,
+                     std::vector<std::uint32_t>& out) {
+  if ((x - g.centre).norm() > g.radius + reach) return;
+  const std::size_t first = out.size();
+  const Vec3 half = Vec3::Constant(reach);
+  for_each_triangle_in_box(g.grid, x - half, x + half, [&](std::uint32_t t) {
+    double side = 0;
+    if (closest_on_mesh_triangle(g, t, x, side).distance <= reach) out.push_back(t);
+  });
+  std::sort(out.begin() + std::ptrdiff_t(first), out.end());  // in place: no allocation
+}
+
 MeshContactPoint mesh_closest_point(const MeshGeometry& g, const Vec3& x) {
   MeshContactPoint best{x, Vec3::UnitZ(), std::numeric_limits<double>::infinity()};
   for (std::uint32_t t = 0; t < g.mesh.triangles.size(); ++t) {
@@ -173,8 +151,7 @@ MeshContactPoint mesh_closest_point(const MeshGeometry& g, const Vec3& x) {
   return best;
 }
 
-bool mesh_contains(const MeshGeometry& g, const Vec3& x) {
-  if (!g.closed || (x - g.centre).norm() > g.radius) return false;
+double mesh_winding_number(const MeshGeometry& g, const Vec3& x) {
   const auto& v = g.mesh.vertices;
   double omega = 0;
   for (const auto& tri : g.mesh.triangles) {
@@ -184,7 +161,93 @@ bool mesh_contains(const MeshGeometry& g, const Vec3& x) {
     const double den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
     omega += 2.0 * std::atan2(num, den);
   }
-  return omega > 2.0 * kPi;  // winding number > 1/2
+  return omega / (4.0 * kPi);
+}
+
+namespace {
+
+// Rounding bounds of the signs below. A 2-D orientation (a - p) x (b - p) computed in doubles
+// from the coordinates has the sign of the exact value when its magnitude exceeds
+// (3 + 16 eps) eps (|l| + |r|), l and r the two products (Shewchuk 1997, Discrete Comput. Geom.
+// 18:305, the error bound of the orient2d filter): 1e-15 keeps a threefold margin. The crossing's
+// height (below) sums three such values times a coordinate difference; its error stays below
+// ~8e-16 of the sum of the magnitudes, and 1e-14 keeps a tenfold margin.
+constexpr double kOrientBound = 1e-15;
+constexpr double kHeightBound = 1e-14;
+
+// The winding number of a closed mesh about x from the ray x + s e_axis, s of sign `dir` (+1 or
+// -1), through the triangles listed in the ray's column of grid cells: the sum over the
+// triangles the ray crosses of sign(n . ray) (+1 leaving an outward mesh, -1 entering). Returns
+// false if a sign was too close to call.
+//
+// With (u, v, axis) right-handed and the vertices a, b, c taken relative to x, the ray crosses
+// triangle abc when x's projection lies inside the projected triangle: the three orientations
+// e_ab = a_u b_v - a_v b_u, e_bc, e_ca share one sign sigma, which is sign(n_axis). The
+// crossing's coordinate along the axis is (e_bc a_axis + e_ca b_axis + e_ab c_axis) /
+// (e_ab + e_bc + e_ca) (barycentric weights from the sub-triangles' areas), on the ray when its
+// sign is dir; the crossing then counts sign(n . ray) = sigma dir. A projection on an edge or
+// vertex (an orientation of 0) is never decided here: it is "too close to call" like any
+// orientation within rounding, so no crossing is counted twice or missed.
+bool ray_winding(const MeshGeometry& g, const Vec3& x, int axis, int dir, int& winding) {
+  const MeshGrid& grid = g.grid;
+  const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+  winding = 0;
+  if (x[u] < grid.lo[u] || x[u] > grid.lo[u] + grid.cell * grid.dims[u] || x[w] < grid.lo[w] ||
+      x[w] > grid.lo[w] + grid.cell * grid.dims[w])
+    return true;  // the ray misses the grid, hence every triangle
+  std::int32_t c[3];
+  for (int d = 0; d < 3; ++d) c[d] = grid.cell_of(x[d], d);
+  const std::int32_t start = c[axis], stop = dir > 0 ? grid.dims[axis] : -1;
+  const auto& vert = g.mesh.vertices;
+  for (std::int32_t k = start; k != stop; k += dir) {
+    c[axis] = k;
+    const std::size_t cell = grid.index(c[0], c[1], c[2]);
+    for (std::uint32_t e = grid.cell_start[cell]; e < grid.cell_start[cell + 1]; ++e) {
+      const std::uint32_t t = grid.cell_triangle[e];
+      const auto& r = grid.triangle_cells[t];
+      // once per triangle: in the first cell of its range the ray visits
+      if ((dir > 0 ? std::max(r[axis], start) : std::min(r[3 + axis], start)) != k) continue;
+      const auto& tri = g.mesh.triangles[t];
+      const Vec3 p[3] = {vert[tri[0]] - x, vert[tri[1]] - x, vert[tri[2]] - x};
+      double orient[3], magnitude[3];
+      int pos = 0, neg = 0;
+      for (int q = 0; q < 3; ++q) {  // orientation of the edge opposite vertex q
+        const Vec3& a = p[(q + 1) % 3];
+        const Vec3& b = p[(q + 2) % 3];
+        const double l = a[u] * b[w], rr = a[w] * b[u];
+        orient[q] = l - rr;
+        magnitude[q] = std::abs(l) + std::abs(rr);
+        if (orient[q] > kOrientBound * magnitude[q]) ++pos;
+        if (orient[q] < -kOrientBound * magnitude[q]) ++neg;
+      }
+      if (pos > 0 && neg > 0) continue;  // certainly outside the projected triangle
+      if (pos + neg < 3) return false;   // on, or within rounding of, an edge's plane
+      const double height =
+          orient[0] * p[0][axis] + orient[1] * p[1][axis] + orient[2] * p[2][axis];
+      const double bound = kHeightBound * (magnitude[0] * std::abs(p[0][axis]) +
+                                           magnitude[1] * std::abs(p[1][axis]) +
+                                           magnitude[2] * std::abs(p[2][axis]));
+      if (std::abs(height) <= bound) return false;  // x on, or within rounding of, the face
+      const int sigma = pos == 3 ? 1 : -1;
+      if ((height > 0 ? 1 : -1) * sigma == dir) winding += sigma * dir;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool mesh_contains(const MeshGeometry& g, const Vec3& x) {
+  if (!g.closed || !((x - g.centre).norm() <= g.radius)) return false;
+  // the axes in turn (z first: grains mostly lie in horizontal layers), each towards the nearer
+  // end of the grid
+  for (const int axis : {2, 0, 1}) {
+    const MeshGrid& grid = g.grid;
+    const int dir = 2 * grid.cell_of(x[axis], axis) < grid.dims[axis] ? -1 : 1;
+    int winding = 0;
+    if (ray_winding(g, x, axis, dir, winding)) return winding > 0;
+  }
+  return mesh_winding_number(g, x) > 0.5;
 }
 
 int mesh_contacts(const MeshGeometry& g, const Vec3& x, double r, const std::uint32_t* cand,

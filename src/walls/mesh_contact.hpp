@@ -1,12 +1,12 @@
 // Grain-mesh contact geometry. A mesh wall keeps its triangles in its own frame with the
 // connectivity a contact needs (the triangle across each edge, the triangles around each vertex,
-// each edge classified flat, convex or concave) and an FCL bounding-volume hierarchy that culls
-// the triangles near a grain. FCL only culls: FCL's own sphere-mesh contacts come one per touched
-// triangle (docs/design.md), which would multiply the force where triangles meet. The contacts
-// themselves come from the closest feature (face, edge, vertex) of each candidate triangle,
+// each edge classified flat, convex or concave) and a uniform cell grid over the triangles
+// (walls/mesh_grid.hpp) that culls the triangles near a grain and the triangles a ray may cross.
+// The contacts come from the closest feature (face, edge, vertex) of each candidate triangle,
 // kept only where the distance to the surface has a local minimum and merged where several
 // triangles report the same point, so a grain on a flat or smoothly curved tessellated surface
-// feels exactly one contact, as on the analytic surface.
+// feels exactly one contact, as on the analytic surface (a collision library's sphere-mesh
+// contacts come one per touched triangle, which would multiply the force where triangles meet).
 #pragma once
 
 #include <array>
@@ -17,12 +17,11 @@
 #include "core/types.hpp"
 #include "granular/contact_law.hpp"
 #include "walls/mesh.hpp"
+#include "walls/mesh_grid.hpp"
 
 namespace regolith {
 
 enum class EdgeClass : std::uint8_t { kBoundary, kFlat, kConvex, kConcave };
-
-struct MeshBvh;  // FCL's hierarchy, hidden here so only mesh_contact.cpp includes FCL
 
 struct MeshGeometry {
   TriangleMesh mesh;                                   // vertices in the wall frame (m)
@@ -37,10 +36,10 @@ struct MeshGeometry {
   int grain_side = 0;
   Vec3 centre = Vec3::Zero();  // of the bounding sphere, wall frame
   double radius = 0;           // m, bounding sphere
-  std::shared_ptr<const MeshBvh> bvh;
+  MeshGrid grid;               // the triangles in cells, wall frame
 };
 
-// Builds connectivity, edge classes and the hierarchy. A flat edge is one whose two triangles'
+// Builds connectivity, edge classes and the cell grid. A flat edge is one whose two triangles'
 // normals agree to 1e-9 rad; otherwise the neighbour's far vertex below (above) this triangle's
 // plane makes it convex (concave), seen from the +normal side. The contact rule needs only the
 // connectivity, whichever side the grain is on: seen from the grain, an edge point of a concave
@@ -49,8 +48,10 @@ struct MeshGeometry {
 // grain_side: +1, -1, 0 as MeshGeometry::grain_side, or 2 for the default (+1 if closed, else 0).
 std::shared_ptr<const MeshGeometry> build_mesh_geometry(TriangleMesh mesh, int grain_side = 2);
 
-// Triangles within `reach` of the point x (wall frame), by FCL sphere-triangle tests through the
-// hierarchy; appended to `out` in ascending order. Safe to call from several threads.
+// Triangles within `reach` of the point x (wall frame): those listed in the grid cells the cube
+// x +- reach overlaps, each kept if its closest point (Ericson's region tests) lies within reach;
+// appended to `out` in ascending order. Allocates nothing once `out` has the capacity. Safe to
+// call from several threads.
 void mesh_candidates(const MeshGeometry& g, const Vec3& x, double reach,
                      std::vector<std::uint32_t>& out);
 
@@ -65,9 +66,18 @@ struct MeshContactPoint {
 // diagnostics). The distance is unsigned.
 MeshContactPoint mesh_closest_point(const MeshGeometry& g, const Vec3& x);
 
-// Whether x lies inside a closed mesh: the winding number (sum of the solid angles of the
-// triangles seen from x, Van Oosterom & Strackee 1983, IEEE Trans. Biomed. Eng. 30:125, over
-// 4 pi) exceeds 1/2. Visits every triangle inside the mesh's bounding box test.
+// The winding number of a closed mesh about x, by visiting every triangle: the sum of the solid
+// angles the triangles subtend at x (Van Oosterom & Strackee 1983, IEEE Trans. Biomed. Eng.
+// 30:125) over 4 pi. 1 inside an outward mesh, 0 outside (for tests and as mesh_contains' last
+// resort).
+double mesh_winding_number(const MeshGeometry& g, const Vec3& x);
+
+// Whether x lies inside a closed mesh (winding number >= 1; false for an open mesh). Counts the
+// signed crossings of a ray from x along a coordinate axis, towards the nearer end of the grid,
+// with the triangles listed in the ray's column of cells: O(cells in a column), not O(triangles).
+// Every sign it decides is certified against rounding; should one be too close to call (x on the
+// plane through an edge and the axis, as for a grain aligned with a structured mesh), it tries the
+// next axis, and after all three mesh_winding_number. Allocates nothing.
 bool mesh_contains(const MeshGeometry& g, const Vec3& x);
 
 constexpr int kMaxMeshContacts = 4;  // distinct contacts of one grain with one mesh
@@ -89,11 +99,25 @@ struct MeshContactSlot {
   ContactHistory history;
 };
 
+// What a rebuild of a MeshContactList fills before swapping it in, kept from one rebuild to the
+// next so that the arrays' capacity is reused: a rebuild allocates only when its lists outgrow
+// every earlier one (rebuild_mesh_lists, walls/wall_contacts.hpp). Not state: a checkpoint
+// carries none of it.
+struct MeshListBuffers {
+  std::vector<std::uint32_t> grain, cand_start, cand;
+  std::vector<std::array<MeshContactSlot, kMaxMeshContacts>> slots;
+  struct Part {  // one thread's share: its grains, their candidate counts, the candidates
+    std::vector<std::uint32_t> grain, count, cand;
+  };
+  std::vector<Part> part;
+};
+
 struct MeshContactList {
   std::vector<std::uint32_t> grain;                                  // (k) grain slots, ascending
   std::vector<std::uint32_t> cand_start;                             // (k+1) CSR into cand
   std::vector<std::uint32_t> cand;                                   // triangle indices
   std::vector<std::array<MeshContactSlot, kMaxMeshContacts>> slots;  // (k)
+  MeshListBuffers spare;                                             // rebuild buffers (above)
 };
 
 }  // namespace regolith

@@ -98,15 +98,23 @@ void rebuild_mesh_lists(const Particles& p, const std::vector<Wall>& walls, doub
       continue;
     }
     const MeshGeometry& g = *wall.mesh;
-    struct Part {
-      std::vector<std::uint32_t> grain, count, cand;
-    };
-    std::vector<Part> part(nt);
+    MeshContactList& list = lists[w];
+    // The new list is filled into the spare buffers and swapped in, so the old one's arrays
+    // become the next rebuild's buffers: every array here is cleared, never freed, and grows
+    // only past its largest size so far (no allocation per grain, nor per rebuild once the lists
+    // have reached their size; MeshGrid.RebuildsAllocateNothingOnceGrown).
+    MeshListBuffers& b = list.spare;
+    if (b.part.size() < std::size_t(nt)) b.part.resize(std::size_t(nt));
+    std::size_t team = 1;
 #pragma omp parallel num_threads(nt)
     {
       const int t = omp_get_thread_num();
-      const std::size_t team = std::size_t(omp_get_num_threads());
-      Part& mine = part[t];
+#pragma omp single
+      team = std::size_t(omp_get_num_threads());  // (the implied barrier publishes it)
+      MeshListBuffers::Part& mine = b.part[t];
+      mine.grain.clear();
+      mine.count.clear();
+      mine.cand.clear();
       const std::size_t i0 = n * t / team, i1 = n * (t + 1) / team;
       for (std::size_t i = i0; i < i1; ++i) {
         const Vec3 local = wall.frame.transpose() * (p.position[i] - wall.origin);
@@ -117,15 +125,22 @@ void rebuild_mesh_lists(const Particles& p, const std::vector<Wall>& walls, doub
         mine.count.push_back(std::uint32_t(mine.cand.size() - before));
       }
     }
-    MeshContactList fresh;
-    fresh.cand_start.push_back(0);
-    for (const Part& q : part) {
-      fresh.grain.insert(fresh.grain.end(), q.grain.begin(), q.grain.end());
-      fresh.cand.insert(fresh.cand.end(), q.cand.begin(), q.cand.end());
-      for (std::uint32_t c : q.count) fresh.cand_start.push_back(fresh.cand_start.back() + c);
+    // the threads' shares in thread order: grains ascending, whatever the thread count
+    b.grain.clear();
+    b.cand.clear();
+    b.cand_start.clear();
+    b.cand_start.push_back(0);
+    for (std::size_t t = 0; t < team; ++t) {
+      const MeshListBuffers::Part& q = b.part[t];
+      b.grain.insert(b.grain.end(), q.grain.begin(), q.grain.end());
+      b.cand.insert(b.cand.end(), q.cand.begin(), q.cand.end());
+      for (std::uint32_t c : q.count) b.cand_start.push_back(b.cand_start.back() + c);
     }
-    carry_by_grain(lists[w].grain, lists[w].slots, fresh.grain, fresh.slots);
-    lists[w] = std::move(fresh);
+    carry_by_grain(list.grain, list.slots, b.grain, b.slots);
+    list.grain.swap(b.grain);
+    list.cand_start.swap(b.cand_start);
+    list.cand.swap(b.cand);
+    list.slots.swap(b.slots);
   }
 }
 
