@@ -27,10 +27,9 @@ find_package(OpenMP REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
-# Bullet (double precision) integrates the rigid bodies; FCL culls grain-mesh candidates.
+# Bullet (double precision) integrates the rigid bodies.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
-find_package(fcl REQUIRED)
 
 file(GLOB_RECURSE REGOLITH_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/src/core/*.cpp ${CMAKE_SOURCE_DIR}/src/granular/*.cpp
@@ -39,7 +38,7 @@ file(GLOB_RECURSE REGOLITH_LIB_SOURCES CONFIGURE_DEPENDS
 add_library(regolith_lib STATIC ${REGOLITH_LIB_SOURCES})
 target_include_directories(regolith_lib PUBLIC ${CMAKE_SOURCE_DIR}/src ${HDF5_INCLUDE_DIRS})
 target_link_libraries(regolith_lib PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES}
-                                          tomlplusplus::tomlplusplus PkgConfig::BULLET fcl)
+                                          tomlplusplus::tomlplusplus PkgConfig::BULLET)
 target_compile_definitions(regolith_lib PUBLIC REGOLITH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                  REGOLITH_VERSION="${PROJECT_VERSION}")
 
