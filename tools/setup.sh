@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ cmake ninja-build pkg-config libeigen3-dev libhdf5-dev libtomlplusplus-dev
-          libcli11-dev libgtest-dev libbullet-dev libfcl-dev python3-h5py python3-matplotlib
+          libcli11-dev libgtest-dev libbullet-dev python3-h5py python3-matplotlib
           python3-numpy)
 missing=()
 for p in "${packages[@]}"; do
