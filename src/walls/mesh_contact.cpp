@@ -180,9 +180,9 @@ constexpr double kHeightBound = 1e-14;
 // triangles the ray crosses of sign(n . ray) (+1 leaving an outward mesh, -1 entering). Returns
 // false if a sign was too close to call.
 //
-// With (u, v, axis) right-handed and the vertices a, b, c taken relative to x, the ray crosses
+// With (u, w, axis) right-handed and the vertices a, b, c taken relative to x, the ray crosses
 // triangle abc when x's projection lies inside the projected triangle: the three orientations
-// e_ab = a_u b_v - a_v b_u, e_bc, e_ca share one sign sigma, which is sign(n_axis). The
+// e_ab = a_u b_w - a_w b_u, e_bc, e_ca share one sign sigma, which is sign(n_axis). The
 // crossing's coordinate along the axis is (e_bc a_axis + e_ca b_axis + e_ab c_axis) /
 // (e_ab + e_bc + e_ca) (barycentric weights from the sub-triangles' areas), on the ray when its
 // sign is dir; the crossing then counts sign(n . ray) = sigma dir. A projection on an edge or
@@ -204,9 +204,10 @@ bool ray_winding(const MeshGeometry& g, const Vec3& x, int axis, int dir, int& w
     const std::size_t cell = grid.index(c[0], c[1], c[2]);
     for (std::uint32_t e = grid.cell_start[cell]; e < grid.cell_start[cell + 1]; ++e) {
       const std::uint32_t t = grid.cell_triangle[e];
-      const auto& r = grid.triangle_cells[t];
+      const auto& range = grid.triangle_cells[t];
       // once per triangle: in the first cell of its range the ray visits
-      if ((dir > 0 ? std::max(r[axis], start) : std::min(r[3 + axis], start)) != k) continue;
+      if ((dir > 0 ? std::max(range[axis], start) : std::min(range[3 + axis], start)) != k)
+        continue;
       const auto& tri = g.mesh.triangles[t];
       const Vec3 p[3] = {vert[tri[0]] - x, vert[tri[1]] - x, vert[tri[2]] - x};
       double orient[3], magnitude[3];
@@ -214,9 +215,9 @@ bool ray_winding(const MeshGeometry& g, const Vec3& x, int axis, int dir, int& w
       for (int q = 0; q < 3; ++q) {  // orientation of the edge opposite vertex q
         const Vec3& a = p[(q + 1) % 3];
         const Vec3& b = p[(q + 2) % 3];
-        const double l = a[u] * b[w], rr = a[w] * b[u];
-        orient[q] = l - rr;
-        magnitude[q] = std::abs(l) + std::abs(rr);
+        const double l = a[u] * b[w], r = a[w] * b[u];
+        orient[q] = l - r;
+        magnitude[q] = std::abs(l) + std::abs(r);
         if (orient[q] > kOrientBound * magnitude[q]) ++pos;
         if (orient[q] < -kOrientBound * magnitude[q]) ++neg;
       }
