@@ -153,6 +153,12 @@ int command_run(const RunOptions& o) {
     if (c.threads != threads)
       std::cerr << "warning: the checkpoint was written with " << c.threads << " thread(s); with "
                 << threads << " the restart is not bit-identical\n";
+    if (c.pairs.history.layout() != sim.history_layout())
+      throw InputError(o.restart, "", "",
+                       "the checkpoint's contact history keeps " +
+                           c.pairs.history.layout().names() + ", the scenario's sub-models keep " +
+                           sim.history_layout().names() +
+                           ": it was written under another contact law");
     sim.restore(c);
     stem += "_from_step_" + std::to_string(c.step);
   }

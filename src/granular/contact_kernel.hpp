@@ -99,6 +99,19 @@ using RuntimeLaw =
     ContactLaw<RuntimeNormal, RuntimeTangential, RuntimeCouple<RollingModels, RollingMember>,
                RuntimeCouple<TwistingModels, TwistingMember>, RuntimeCohesion>;
 
+// The history layout of a list served by `Law`: a compile-time constant for a compiled
+// combination, so that loading and storing an entry move the kept fields alone; RuntimeLaw
+// takes the list's (the union over its pair table).
+template <class Law>
+constexpr HistoryLayout law_history_layout(const HistoryLayout&) {
+  return history_layout_of<typename Law::Normal, typename Law::Tangential, typename Law::Rolling,
+                           typename Law::Twisting>();
+}
+template <>
+inline HistoryLayout law_history_layout<RuntimeLaw>(const HistoryLayout& list_layout) {
+  return list_layout;
+}
+
 // The contact kernel. `dt` is the step, used to advance the springs.
 template <class Law>
 inline ContactResult contact_kernel(const PairParams& p, const ContactKinematics& c,

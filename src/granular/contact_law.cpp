@@ -50,6 +50,99 @@ void serialize_history(StateArchive& ar, std::vector<ContactHistory>& history, s
     history[i] = {tangential[i], rolling[i], twisting[i], closing[i]};
 }
 
+HistoryLayout history_layout(const ContactModelChoice& models) {
+  bool keeps[4] = {};
+  visit_model(TangentialModels{}, int(models.tangential),
+              [&](auto m) { keeps[0] = decltype(m)::keeps_history; });
+  visit_model(RollingModels{}, int(models.rolling),
+              [&](auto m) { keeps[1] = decltype(m)::keeps_history; });
+  visit_model(TwistingModels{}, int(models.twisting),
+              [&](auto m) { keeps[2] = decltype(m)::keeps_history; });
+  visit_model(NormalModels{}, int(models.normal),
+              [&](auto m) { keeps[3] = decltype(m)::keeps_history; });
+  return HistoryLayout::of(keeps[0], keeps[1], keeps[2], keeps[3]);
+}
+
+HistoryLayout history_layout(const std::vector<PairParams>& table) {
+  if (table.empty()) return HistoryLayout{};
+  HistoryLayout l = history_layout(table.front().models);
+  for (const PairParams& p : table) l = l.merged(history_layout(p.models));
+  return l;
+}
+
+std::string HistoryLayout::names() const {
+  std::string s;
+  const std::pair<int, const char*> q[] = {{tangential, "tangential_spring"},
+                                           {rolling, "rolling_spring"},
+                                           {twisting, "twisting_spring"},
+                                           {closing, "closing_speed"}};
+  for (const auto& [offset, name] : q)
+    if (offset >= 0) s += (s.empty() ? "" : ", ") + std::string(name);
+  return s.empty() ? "nothing" : s;
+}
+
+void HistoryStore::resize(std::size_t entries) {
+  const std::size_t old = size();
+  data_.resize(entries * std::size_t(layout_.stride));
+  const ContactHistory fresh;
+  for (std::size_t k = old; k < entries; ++k) store(k, fresh);
+}
+
+std::vector<ContactHistory> HistoryStore::all() const {
+  std::vector<ContactHistory> out(size());
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = load(k);
+  return out;
+}
+
+void HistoryStore::assign(const std::vector<ContactHistory>& all) {
+  data_.assign(all.size() * std::size_t(layout_.stride), 0.0);
+  for (std::size_t k = 0; k < all.size(); ++k) store(k, all[k]);
+}
+
+void HistoryStore::relayout(const HistoryLayout& layout) {
+  if (layout == layout_) return;
+  const std::vector<ContactHistory> entries = all();
+  layout_ = layout;
+  assign(entries);
+}
+
+void HistoryStore::serialize(StateArchive& ar) {
+  ArchiveGroup g(ar, "history");
+  if (ar.reading())
+    layout_ = HistoryLayout::of(ar.has("tangential_spring"), ar.has("rolling_spring"),
+                                ar.has("twisting_spring"), ar.has("closing_speed"));
+  const std::size_t n = ar.reading() ? 0 : size();
+  std::vector<Vec3> tangential, rolling;
+  std::vector<double> twisting, closing;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double* e = at(k);
+    if (layout_.tangential >= 0) tangential.emplace_back(e + layout_.tangential);
+    if (layout_.rolling >= 0) rolling.emplace_back(e + layout_.rolling);
+    if (layout_.twisting >= 0) twisting.push_back(e[layout_.twisting]);
+    if (layout_.closing >= 0) closing.push_back(e[layout_.closing]);
+  }
+  if (layout_.tangential >= 0) ar.field("tangential_spring", tangential, "m");
+  if (layout_.rolling >= 0) ar.field("rolling_spring", rolling, "m");
+  if (layout_.twisting >= 0) ar.field("twisting_spring", twisting, "rad");
+  // NaN for a contact that has not had a step yet
+  if (layout_.closing >= 0) ar.field("closing_speed", closing, "m/s");
+  if (!ar.reading()) return;
+  if (layout_.closing < 0) ar.fail("no closing_speed: every contact law keeps it");
+  const std::size_t k = closing.size();
+  if ((layout_.tangential >= 0 && tangential.size() != k) ||
+      (layout_.rolling >= 0 && rolling.size() != k) ||
+      (layout_.twisting >= 0 && twisting.size() != k))
+    ar.fail("the history fields differ in length");
+  data_.resize(k * std::size_t(layout_.stride));
+  for (std::size_t i = 0; i < k; ++i) {
+    double* e = at(i);
+    if (layout_.tangential >= 0) std::copy_n(tangential[i].data(), 3, e + layout_.tangential);
+    if (layout_.rolling >= 0) std::copy_n(rolling[i].data(), 3, e + layout_.rolling);
+    if (layout_.twisting >= 0) e[layout_.twisting] = twisting[i];
+    e[layout_.closing] = closing[i];
+  }
+}
+
 const std::vector<SubModelInfo>& registered_sub_models() {
   static const std::vector<SubModelInfo> all = [] {
     std::vector<SubModelInfo> v;

@@ -7,10 +7,12 @@
 // returned acts on i, and -force acts on j at the same contact point.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/state_archive.hpp"
@@ -57,6 +59,93 @@ struct ContactHistory {
 // quantity, (k,3) or (k), or (k/block, block, ...) for `block` slots per row (io/checkpoint.hpp).
 void serialize_history(StateArchive& ar, std::vector<ContactHistory>& history,
                        std::size_t block = 0);
+
+// Which history quantities the sub-models in use keep, and where each sits in a list entry of
+// `stride` doubles; -1 for a quantity none of them keeps. Each sub-model declares whether it
+// keeps its stage's quantity (`keeps_history`: tangential_spring 3 doubles, rolling_spring 3,
+// twisting_spring 1; the normal models' onset resolution keeps closing_speed, 1). The default
+// keeps all four (64 bytes an entry); Hooke + linear_history + sds rolling keeps 7 (56 bytes).
+struct HistoryLayout {
+  int tangential = 0, rolling = 3, twisting = 6, closing = 7;  // offsets, in doubles
+  int stride = 8;                                              // doubles per entry
+
+  static constexpr HistoryLayout of(bool tangential, bool rolling, bool twisting, bool closing) {
+    HistoryLayout l{-1, -1, -1, -1, 0};
+    if (tangential) l.tangential = std::exchange(l.stride, l.stride + 3);
+    if (rolling) l.rolling = std::exchange(l.stride, l.stride + 3);
+    if (twisting) l.twisting = std::exchange(l.stride, l.stride + 1);
+    if (closing) l.closing = std::exchange(l.stride, l.stride + 1);
+    return l;
+  }
+  // The quantities of both.
+  constexpr HistoryLayout merged(const HistoryLayout& o) const {
+    return of(tangential >= 0 || o.tangential >= 0, rolling >= 0 || o.rolling >= 0,
+              twisting >= 0 || o.twisting >= 0, closing >= 0 || o.closing >= 0);
+  }
+  constexpr bool operator==(const HistoryLayout& o) const {
+    return tangential == o.tangential && rolling == o.rolling && twisting == o.twisting &&
+           closing == o.closing && stride == o.stride;
+  }
+  constexpr bool operator!=(const HistoryLayout& o) const { return !(*this == o); }
+  // "tangential_spring, closing_speed": the quantities kept, for messages.
+  std::string names() const;
+};
+
+// An entry of layout `l` at `e` into a working history (the quantities not kept as for a
+// contact not begun), and back (only the kept quantities). With `l` a compile-time constant
+// (a compiled combination's layout) each compiles to the moves of the kept fields alone.
+inline void load_history(const HistoryLayout& l, const double* e, ContactHistory& h) {
+  h = ContactHistory{};
+  if (l.tangential >= 0)
+    h.tangential_spring = Vec3(e[l.tangential], e[l.tangential + 1], e[l.tangential + 2]);
+  if (l.rolling >= 0) h.rolling_spring = Vec3(e[l.rolling], e[l.rolling + 1], e[l.rolling + 2]);
+  if (l.twisting >= 0) h.twisting_spring = e[l.twisting];
+  if (l.closing >= 0) h.closing_speed = e[l.closing];
+}
+inline void store_history(const HistoryLayout& l, const ContactHistory& h, double* e) {
+  for (int d = 0; d < 3 && l.tangential >= 0; ++d) e[l.tangential + d] = h.tangential_spring[d];
+  for (int d = 0; d < 3 && l.rolling >= 0; ++d) e[l.rolling + d] = h.rolling_spring[d];
+  if (l.twisting >= 0) e[l.twisting] = h.twisting_spring;
+  if (l.closing >= 0) e[l.closing] = h.closing_speed;
+}
+
+// The contact history of a list, `layout().stride` doubles per entry (the neighbour list's
+// PairList::history). New entries are those of a contact not begun.
+class HistoryStore {
+ public:
+  explicit HistoryStore(HistoryLayout layout = HistoryLayout{}) : layout_(layout) {}
+
+  const HistoryLayout& layout() const { return layout_; }
+  std::size_t size() const { return data_.size() / std::size_t(layout_.stride); }
+  std::size_t bytes() const { return data_.capacity() * sizeof(double); }
+  void resize(std::size_t entries);
+  double* at(std::size_t k) { return data_.data() + k * std::size_t(layout_.stride); }
+  const double* at(std::size_t k) const { return data_.data() + k * std::size_t(layout_.stride); }
+  // Entry `to` takes entry `k` of `from`, which has the same layout.
+  void copy(std::size_t to, const HistoryStore& from, std::size_t k) {
+    std::copy_n(from.at(k), layout_.stride, at(to));
+  }
+  ContactHistory load(std::size_t k) const {
+    ContactHistory h;
+    load_history(layout_, at(k), h);
+    return h;
+  }
+  void store(std::size_t k, const ContactHistory& h) { store_history(layout_, h, at(k)); }
+  // Every entry as a full record, and back (the number of entries from `all`).
+  std::vector<ContactHistory> all() const;
+  void assign(const std::vector<ContactHistory>& all);
+  // The same entries under another layout: a quantity the new layout adds starts as for a
+  // contact not begun.
+  void relayout(const HistoryLayout& layout);
+
+  // The kept quantities in the group "history", as serialize_history; reading takes the layout
+  // from the quantities the file holds.
+  void serialize(StateArchive& ar);
+
+ private:
+  HistoryLayout layout_;
+  std::vector<double> data_;  // (entries, stride)
+};
 
 // Parameters of one material pair, resolved before the hot loop. Damping coefficients are
 // stored as C / sqrt(reduced mass) because the reduced mass differs from contact to contact:

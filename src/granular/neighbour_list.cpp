@@ -15,7 +15,7 @@ namespace regolith {
 void PairList::serialize(StateArchive& ar) {
   ar.field("row_start", row_start, "1");  // (n+1) offsets into partner
   ar.field("partner", partner, "1");      // grain slot
-  serialize_history(ar, history);
+  history.serialize(ar);
   ar.field("reference_position", reference_position, "m");
   if (!ar.reading()) return;
   bool csr = row_start.empty() ? partner.empty()
@@ -213,7 +213,8 @@ void NeighbourList::rebuild(const Particles& p, int threads) {
   }
 
   // --- carry history: merge old and new rows (both sorted by partner) ---
-  std::vector<ContactHistory> new_history(new_partner.size());
+  HistoryStore new_history(history.layout());
+  new_history.resize(new_partner.size());
   const bool have_old = row_start.size() == n + 1;
   if (have_old) {
 #pragma omp parallel for num_threads(nt) schedule(static)
@@ -222,13 +223,13 @@ void NeighbourList::rebuild(const Particles& p, int threads) {
       const std::uint32_t a_end = row_start[i + 1];
       for (std::uint32_t b = new_start[i]; b < new_start[i + 1] && a < a_end; ++b) {
         while (a < a_end && partner[a] < new_partner[b]) ++a;
-        if (a < a_end && partner[a] == new_partner[b]) new_history[b] = history[a];
+        if (a < a_end && partner[a] == new_partner[b]) new_history.copy(b, history, a);
       }
     }
   }
   row_start.swap(new_start);
   partner.swap(new_partner);
-  history.swap(new_history);
+  history = std::move(new_history);
   reference_position = p.position;
   assign_slabs();
 }
@@ -341,11 +342,11 @@ std::vector<std::uint32_t> sort_spatially(Particles& p, double skin,
     for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
       const std::int64_t a = p.id[i], b = p.id[nl.partner[k]];
       auto it = by_ids.find({std::min(a, b), std::max(a, b)});
-      if (it != by_ids.end()) nl.history[k] = it->second;
+      if (it != by_ids.end()) nl.history.store(k, it->second);
     }
   row_start = std::move(nl.row_start);
   partner = std::move(nl.partner);
-  history = std::move(nl.history);
+  history = nl.history.all();
   return perm;
 }
 

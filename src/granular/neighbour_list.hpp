@@ -28,7 +28,7 @@ namespace regolith {
 struct PairList {
   std::vector<std::uint32_t> row_start;  // (n+1)
   std::vector<std::uint32_t> partner;    // (pairs)
-  std::vector<ContactHistory> history;   // (pairs)
+  HistoryStore history;                  // (pairs), the quantities of the sub-models in use
   std::vector<Vec3> reference_position;  // (n,3) m, positions at the last rebuild
 
   // A checkpoint's /lists/pairs. Reading refuses rows that are no CSR over their partners.

@@ -121,6 +121,7 @@ class Hdf5Writer final : public StateArchive {
     open_.pop_back();
     path_.pop_back();
   }
+  bool has(const std::string&) const override { return false; }
   std::vector<std::string> groups() const override { return {}; }
   [[noreturn]] void fail(const std::string& what) const override {
     throw std::runtime_error(io_.context + ": " + joined(path_) + ": " + what);
@@ -264,6 +265,9 @@ class Hdf5Reader final : public StateArchive {
   void leave() override {
     open_.pop_back();
     where_.pop_back();
+  }
+  bool has(const std::string& name) const override {
+    return H5Lexists(here(), escape(name).c_str(), H5P_DEFAULT) > 0;
   }
   std::vector<std::string> groups() const override {
     std::vector<std::string> keys;

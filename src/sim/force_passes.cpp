@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <tuple>
 #include <utility>
 
@@ -35,6 +36,10 @@ REGOLITH_FLATTEN PassStats pair_rows(Particles& p, NeighbourList& list, const Pa
   const double* r = p.radius.data();
   Vec3* force = p.force.data();
   Vec3* torque = p.torque.data();
+  // the entries keep the quantities of the sub-models in use (contact_law.hpp: HistoryLayout);
+  // a compiled combination's layout is a constant, so only its fields move
+  const HistoryLayout layout = law_history_layout<Law>(list.history.layout());
+  const ContactHistory fresh;  // a contact not begun
   for (std::size_t q = 0; q < count; ++q) {
     const std::uint32_t i = rows[q];
     const std::uint32_t k0 = list.row_start[i], k1 = list.row_start[i + 1];
@@ -50,9 +55,10 @@ REGOLITH_FLATTEN PassStats pair_rows(Particles& p, NeighbourList& list, const Pa
       const double rsum = ri + r[j];
       // a pair can close this gap in half a step, or is bonded across it
       const double reach = rsum + ctx.pair_gap_reach + ctx.bond_reach;
-      ContactHistory& h = list.history[k];
+      double* entry = list.history.at(k);
       if (dist2 >= reach * reach) {
-        if (h.begun()) h = ContactHistory{};  // (an entry never touched is all default)
+        // (an entry never touched is all default)
+        if (entry[layout.closing] == entry[layout.closing]) store_history(layout, fresh, entry);
         continue;
       }
       const double dist = std::sqrt(dist2);
@@ -69,11 +75,14 @@ REGOLITH_FLATTEN PassStats pair_rows(Particles& p, NeighbourList& list, const Pa
       c.reduced_inertia = 1.0 / (p.inv_inertia[i] + p.inv_inertia[j]);
       c.effective_radius = li * lj / (li + lj);
       c.hertz_radius = ri * r[j] / rsum;
+      ContactHistory h;
+      load_history(layout, entry, h);
       const ContactResult res = contact_kernel<Law>(row_params[p.material[j]], c, h, ctx.dt);
       if (!res.touching) {
-        if (h.begun()) h = ContactHistory{};
+        if (h.begun()) store_history(layout, fresh, entry);
         continue;
       }
+      store_history(layout, h, entry);
       const Vec3 nxf = c.normal.cross(res.force);
       fi += res.force;
       ti += li * nxf + res.couple;
@@ -95,6 +104,8 @@ REGOLITH_FLATTEN PassStats pair_rows(Particles& p, NeighbourList& list, const Pa
 // machine slows down takes fewer of them.
 template <class Law>
 PassStats pair_pass(Particles& p, NeighbourList& list, const PassContext& ctx) {
+  if (law_history_layout<Law>(list.history.layout()) != list.history.layout())
+    throw std::logic_error("the neighbour list's history layout is not its contact law's");
   std::int64_t contacts = 0;
   double max_ratio = 0;
   const long n_slabs = long(list.slab_count());

@@ -275,8 +275,10 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
             s.bed.settle_time_max, ke, threshold);
       start = settle.checkpoint(fingerprint);
       // grains fall and mix while settling: put them back in spatial order for the run
+      std::vector<ContactHistory> history = start.pairs.history.all();
       sort_spatially(start.particles, start.skin, start.pairs.row_start, start.pairs.partner,
-                     start.pairs.history);
+                     history);
+      start.pairs.history.assign(history);
       start.pairs.reference_position = start.particles.position;
       start.walls.clear();  // their slots are stale; the run rebuilds the wall lists
       start.meshes.clear();
@@ -328,6 +330,8 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
     const std::uint32_t end = carry.pairs.row_start.empty() ? 0 : carry.pairs.row_start.back();
     carry.pairs.row_start.resize(carry.particles.size() + 1, end);
     carry.pairs.reference_position = carry.particles.position;
+    // a bed settled (or cached) under other sub-models keeps the springs this run's use
+    carry.pairs.history.relayout(out.sim->history_layout());
     out.sim->restore(carry);
     out.sim->initialize();
   } else {

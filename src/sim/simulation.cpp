@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "granular/contact_models/registry.hpp"
 #include "sim/force_passes.hpp"
 
 namespace regolith {
@@ -48,6 +49,7 @@ Simulation::Simulation(Particles g, std::vector<Wall> w, std::vector<Material> m
                          " m for the largest grain) must be below half the Verlet skin (" +
                          std::to_string(settings_.skin) + " m): lower it or raise timestep.skin");
   neighbours_.configure(grains.radius, settings_.skin);
+  neighbours_.history = HistoryStore(regolith::history_layout(pair_table_));
   diag_.wall_force.assign(walls.size(), Vec3::Zero());
   diag_.wall_torque.assign(walls.size(), Vec3::Zero());
   groups_ = find_wall_groups(walls);
@@ -351,7 +353,7 @@ std::vector<std::pair<std::string, std::size_t>> Simulation::memory_breakdown() 
        bytes(p.radius) + bytes(p.mass) + bytes(p.inv_mass) + bytes(p.inv_inertia) +
            bytes(p.material) + bytes(p.id)},
       {"neighbour list: rows and partners", bytes(nl.row_start) + bytes(nl.partner)},
-      {"neighbour list: contact history", bytes(nl.history)},
+      {"neighbour list: contact history", nl.history.bytes()},
       {"neighbour list: reference positions, slabs",
        bytes(nl.reference_position) + bytes(nl.slab_start) + bytes(nl.slab_rows)},
       {"wall candidate lists", wall_lists},
@@ -474,6 +476,9 @@ void Simulation::restore(const CheckpointState& s) {
   step_index_ = s.step;
   last_rebuild_time_ = s.last_rebuild_time;
   wall_list_drift_ = s.wall_list_drift;
+  if (s.pairs.history.layout() != neighbours_.history.layout())
+    throw InputError("checkpoint's contact history keeps " + s.pairs.history.layout().names() +
+                     ", the scenario's sub-models " + neighbours_.history.layout().names());
   neighbours_.configure(grains.radius, settings_.skin);
   static_cast<PairList&>(neighbours_) = s.pairs;
   neighbours_.assign_slabs();

@@ -79,6 +79,8 @@ class Simulation {
   const StepDiagnostics& diagnostics() const { return diag_; }
   Profile& profile() { return profile_; }
   const std::vector<PairParams>& pair_table() const { return pair_table_; }
+  // The contact history the neighbour list keeps: the quantities of the sub-models in use.
+  const HistoryLayout& history_layout() const { return neighbours_.history.layout(); }
   std::size_t material_count() const { return materials_.size(); }
   const std::vector<Material>& materials() const { return materials_; }
   const NeighbourList& neighbours() const { return neighbours_; }

@@ -20,8 +20,8 @@
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_output.hpp"
-#include "sim/recorders.hpp"
 #include "sim/checkpoint_state.hpp"
+#include "sim/recorders.hpp"
 
 namespace regolith {
 namespace {
@@ -480,11 +480,12 @@ CheckpointState some_state() {
   s.pairs.reference_position = s.particles.position;
   s.pairs.row_start = {0, 2, 3, 3, 3};
   s.pairs.partner = {1, 2, 3};
-  s.pairs.history.resize(3);
-  s.pairs.history[0].tangential_spring = Vec3(1e-9, -2e-9, 3e-12);
-  s.pairs.history[1].rolling_spring = Vec3(-0.0, 4e-8, nan_payload);
-  s.pairs.history[2].twisting_spring = 1.0 / 7.0;
-  s.pairs.history[2].closing_speed = -0.25;
+  std::vector<ContactHistory> pair_history(3);
+  pair_history[0].tangential_spring = Vec3(1e-9, -2e-9, 3e-12);
+  pair_history[1].rolling_spring = Vec3(-0.0, 4e-8, nan_payload);
+  pair_history[2].twisting_spring = 1.0 / 7.0;
+  pair_history[2].closing_speed = -0.25;
+  s.pairs.history.assign(pair_history);
   Named<WallContactList> floor;
   floor.name = "floor/left.part";
   floor.state.grain = {0, 3};
@@ -597,7 +598,7 @@ TEST_F(IoTest, CheckpointRoundTripIsBitIdentical) {
   EXPECT_TRUE(same_bits(r.pairs.reference_position, s.pairs.reference_position));
   EXPECT_EQ(r.pairs.row_start, s.pairs.row_start);
   EXPECT_EQ(r.pairs.partner, s.pairs.partner);
-  EXPECT_TRUE(same_bits(r.pairs.history, s.pairs.history));
+  EXPECT_TRUE(same_bits(r.pairs.history.all(), s.pairs.history.all()));
   ASSERT_EQ(r.walls.size(), s.walls.size());
   for (std::size_t i = 0; i < s.walls.size(); ++i) {
     EXPECT_EQ(r.walls[i].name, s.walls[i].name);

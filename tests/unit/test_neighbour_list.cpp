@@ -82,14 +82,17 @@ TEST(NeighbourList, HistorySurvivesRebuild) {
   nl.rebuild(p, 1);
   // tag every entry's history with its pair, move grains a little, rebuild, check the tags
   for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k)
-      nl.history[k].twisting_spring = double(i) * 1e6 + nl.partner[k];
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+      ContactHistory h = nl.history.load(k);
+      h.twisting_spring = double(i) * 1e6 + nl.partner[k];
+      nl.history.store(k, h);
+    }
   for (auto& x : p.position) x += Vec3(1e-4, -5e-5, 2e-5);
   nl.rebuild(p, 2);
   std::size_t carried = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-      ASSERT_EQ(nl.history[k].twisting_spring, double(i) * 1e6 + nl.partner[k]);
+      ASSERT_EQ(nl.history.load(k).twisting_spring, double(i) * 1e6 + nl.partner[k]);
       ++carried;
     }
   EXPECT_GT(carried, 100u);
@@ -106,12 +109,14 @@ TEST(NeighbourList, SpatialSortKeepsPairsAndHistory) {
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
       const auto a = p.id[i], b = p.id[nl.partner[k]];
-      nl.history[k].twisting_spring = double(std::min(a, b)) * 1e5 + double(std::max(a, b));
-      nl.history[k].closing_speed = 0.0;  // a contact that has begun (its history is carried)
-      tag[{std::min(a, b), std::max(a, b)}] = nl.history[k].twisting_spring;
+      ContactHistory h;
+      h.twisting_spring = double(std::min(a, b)) * 1e5 + double(std::max(a, b));
+      h.closing_speed = 0.0;  // a contact that has begun (its history is carried)
+      nl.history.store(k, h);
+      tag[{std::min(a, b), std::max(a, b)}] = nl.history.load(k).twisting_spring;
     }
   std::vector<std::uint32_t> rows = nl.row_start, partners = nl.partner;
-  std::vector<ContactHistory> hist = nl.history;
+  std::vector<ContactHistory> hist = nl.history.all();
   const Particles before = p;
   const auto perm = sort_spatially(p, skin, rows, partners, hist);
   // same grains, permuted; spatial neighbours close in memory

@@ -17,6 +17,8 @@ namespace regolith {
 
 struct HertzNormal {
   static constexpr std::string_view stage = "normal", name = "hertz";
+  // the closing speed of the last step (the onset resolution of contact_kernel.hpp)
+  static constexpr bool keeps_history = true;
   static constexpr std::string_view summary =
       "Hertz spring 4/3 E* sqrt(R*) x^1.5 + Tsuji dashpot (Chung & Ooi 2011)";
   static constexpr std::array<ParamSpec, 3> params{

@@ -13,6 +13,8 @@ namespace regolith {
 
 struct HookeNormal {
   static constexpr std::string_view stage = "normal", name = "hooke";
+  // the closing speed of the last step (the onset resolution of contact_kernel.hpp)
+  static constexpr bool keeps_history = true;
   static constexpr std::string_view summary =
       "linear spring k_n + dashpot from eps_n (Schwartz et al. 2012)";
   static constexpr std::array<ParamSpec, 1> params{

@@ -22,6 +22,7 @@ struct FrictionInput {
 
 struct NoTangential {
   static constexpr std::string_view stage = "tangential", name = "none";
+  static constexpr bool keeps_history = false;
   static constexpr std::string_view summary = "frictionless";
   static constexpr std::array<ParamSpec, 0> params{};
   static void apply(const PairParams&, const ContactKinematics&, ContactHistory&, const Vec3&,
@@ -30,6 +31,8 @@ struct NoTangential {
 
 struct LinearHistoryTangential {
   static constexpr std::string_view stage = "tangential", name = "linear_history";
+  // the tangential spring S
+  static constexpr bool keeps_history = true;
   static constexpr std::string_view summary =
       "spring carried over the contact + dashpot + Coulomb slider";
   static constexpr std::array<ParamSpec, 2> params{

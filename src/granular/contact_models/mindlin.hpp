@@ -17,6 +17,8 @@ namespace regolith {
 
 struct MindlinTangential {
   static constexpr std::string_view stage = "tangential", name = "mindlin";
+  // the tangential spring S
+  static constexpr bool keeps_history = true;
   static constexpr std::string_view summary =
       "Mindlin spring 8 G* sqrt(R* x) carried over the contact + Tsuji dashpot + Coulomb slider";
   static constexpr std::array<ParamSpec, 4> params{

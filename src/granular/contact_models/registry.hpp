@@ -59,6 +59,17 @@ static_assert(index_in<SdsTwisting>(TwistingModels{}) == int(TwistingModel::kSds
 static_assert(index_in<KineticTwisting>(TwistingModels{}) == int(TwistingModel::kKinetic));
 static_assert(index_in<LinearCohesion>(CohesionModels{}) == int(CohesionModel::kLinear));
 
+// The history kept by one combination of sub-models (each declares `keeps_history`).
+template <class Normal, class Tangential, class Rolling, class Twisting>
+constexpr HistoryLayout history_layout_of() {
+  return HistoryLayout::of(Tangential::keeps_history, Rolling::keeps_history,
+                           Twisting::keeps_history, Normal::keeps_history);
+}
+// The history kept by the sub-models of `models`, and by those of every pair of a table (the
+// union: one layout serves every entry of a list).
+HistoryLayout history_layout(const ContactModelChoice& models);
+HistoryLayout history_layout(const std::vector<PairParams>& table);
+
 // One registered sub-model, as the scenario reader and `regolith models` see it.
 struct SubModelInfo {
   std::string_view stage, name, summary;

@@ -15,6 +15,7 @@ namespace regolith {
 
 struct NoRolling {
   static constexpr std::string_view stage = "rolling", name = "none";
+  static constexpr bool keeps_history = false;
   static constexpr std::string_view summary = "no rolling resistance";
   static constexpr std::array<ParamSpec, 0> params{};
   static void apply(const PairParams&, const ContactKinematics&, ContactHistory&,
@@ -23,6 +24,8 @@ struct NoRolling {
 
 struct SdsRolling {
   static constexpr std::string_view stage = "rolling", name = "sds";
+  // the rolling spring S_r
+  static constexpr bool keeps_history = true;
   static constexpr std::string_view summary =
       "spring-dashpot-slider rolling resistance (Luding 2008; Zhang et al. 2017)";
   static constexpr std::array<ParamSpec, 2> params{
@@ -42,6 +45,7 @@ struct SdsRolling {
 
 struct KineticRolling {
   static constexpr std::string_view stage = "rolling", name = "kinetic";
+  static constexpr bool keeps_history = false;
   static constexpr std::string_view summary =
       "constant torque mu_r R F_n against the rolling velocity (Schwartz et al. 2012)";
   static constexpr std::array<ParamSpec, 1> params{

@@ -14,6 +14,7 @@ namespace regolith {
 
 struct NoTwisting {
   static constexpr std::string_view stage = "twisting", name = "none";
+  static constexpr bool keeps_history = false;
   static constexpr std::string_view summary = "no twisting resistance";
   static constexpr std::array<ParamSpec, 0> params{};
   static void apply(const PairParams&, const ContactKinematics&, ContactHistory&,
@@ -22,6 +23,8 @@ struct NoTwisting {
 
 struct SdsTwisting {
   static constexpr std::string_view stage = "twisting", name = "sds";
+  // the twist angle theta
+  static constexpr bool keeps_history = true;
   static constexpr std::string_view summary = "spring-dashpot-slider twisting resistance";
   static constexpr std::array<ParamSpec, 2> params{
       {{"friction_twisting", "1", &Material::friction_twisting, 0, true, kNoUpperBound,
@@ -47,6 +50,7 @@ struct SdsTwisting {
 
 struct KineticTwisting {
   static constexpr std::string_view stage = "twisting", name = "kinetic";
+  static constexpr bool keeps_history = false;
   static constexpr std::string_view summary =
       "constant torque mu_t R F_n against the relative twist (Schwartz et al. 2012)";
   static constexpr std::array<ParamSpec, 1> params{
