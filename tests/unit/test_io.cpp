@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "granular/contact_models/registry.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_output.hpp"
 #include "sim/checkpoint_state.hpp"
@@ -647,6 +648,36 @@ TEST_F(IoTest, EmptyCheckpointRoundTrips) {
   EXPECT_TRUE(r.walls.empty());
   EXPECT_TRUE(r.bodies.empty());
   EXPECT_EQ(r.threads, 1);
+}
+
+TEST_F(IoTest, CheckpointKeepsOnlyTheHistoryOfTheSubModelsInUse) {
+  // the bench law (Hooke, linear_history, sds rolling, no twisting): 7 doubles an entry
+  ContactModelChoice bench;
+  bench.rolling = RollingModel::kSds;
+  const HistoryLayout layout = history_layout(bench);
+  EXPECT_EQ(layout.stride, 7);
+  EXPECT_EQ(layout.twisting, -1);
+  ContactModelChoice hooke;
+  hooke.tangential = TangentialModel::kNone;
+  EXPECT_EQ(history_layout(hooke), HistoryLayout::of(false, false, false, true));
+  EXPECT_EQ(history_layout(hooke).stride, 1);
+
+  CheckpointState s = some_state();
+  std::vector<ContactHistory> full = s.pairs.history.all();
+  s.pairs.history.relayout(layout);
+  const fs::path path = dir_ / "bench_law.h5";
+  write_checkpoint(path, s);
+  {
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    EXPECT_GT(H5Lexists(f, "/lists/pairs/history/rolling_spring", H5P_DEFAULT), 0);
+    EXPECT_EQ(H5Lexists(f, "/lists/pairs/history/twisting_spring", H5P_DEFAULT), 0);
+    H5Fclose(f);
+  }
+  const CheckpointState r = read_checkpoint(path);
+  EXPECT_EQ(r.pairs.history.layout(), layout);
+  for (ContactHistory& h : full) h.twisting_spring = 0.0;  // not kept: as for a fresh contact
+  EXPECT_TRUE(same_bits(r.pairs.history.all(), full));
 }
 
 // The InputError raised by read_checkpoint(path), or "" if none was raised.
