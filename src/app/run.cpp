@@ -153,7 +153,11 @@ int command_run(const RunOptions& o) {
     if (c.threads != threads)
       std::cerr << "warning: the checkpoint was written with " << c.threads << " thread(s); with "
                 << threads << " the restart is not bit-identical\n";
-    if (c.pairs.history.layout() != sim.history_layout())
+    bool walls_differ = false;
+    for (const auto& w : c.walls)
+      walls_differ = walls_differ || (w.state.history.size() > 0 &&
+                                      w.state.history.layout() != sim.history_layout());
+    if (c.pairs.history.layout() != sim.history_layout() || walls_differ)
       throw InputError(o.restart, "", "",
                        "the checkpoint's contact history keeps " +
                            c.pairs.history.layout().names() + ", the scenario's sub-models keep " +

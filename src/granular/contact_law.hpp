@@ -113,7 +113,8 @@ inline void store_history(const HistoryLayout& l, const ContactHistory& h, doubl
 // PairList::history). New entries are those of a contact not begun.
 class HistoryStore {
  public:
-  explicit HistoryStore(HistoryLayout layout = HistoryLayout{}) : layout_(layout) {}
+  HistoryStore() = default;  // every quantity kept
+  explicit HistoryStore(HistoryLayout layout) : layout_(layout) {}
 
   const HistoryLayout& layout() const { return layout_; }
   std::size_t size() const { return data_.size() / std::size_t(layout_.stride); }

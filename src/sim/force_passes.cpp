@@ -178,9 +178,11 @@ REGOLITH_FLATTEN PassStats wall_rows(Particles& p, const Wall& wall, WallContact
                                      Vec3& fw, Vec3& tw, std::vector<ContactRecord>* rec) {
   PassStats st;
   const PairParams* wall_row = ctx.pair_table + wall.material;  // column of the wall material
+  const HistoryLayout layout = law_history_layout<Law>(list.history.layout());  // as pair_rows
+  const ContactHistory fresh;
   for (std::size_t k = k0; k < k1; ++k) {
     const std::uint32_t i = list.grain[k];
-    ContactHistory& h = list.history[k];
+    double* entry = list.history.at(k);
     const SurfacePoint sp = wall.closest(p.position[i]);
     const double gap = sp.distance - p.radius[i];
     // the overlap x + u s is positive somewhere in [-dt/2, dt/2] only if |u| dt/2 > gap: a
@@ -188,11 +190,14 @@ REGOLITH_FLATTEN PassStats wall_rows(Particles& p, const Wall& wall, WallContact
     if (gap > ctx.bond_reach &&
         std::abs((p.velocity[i] - wall.velocity_at(sp.point)).dot(sp.normal)) * ctx.dt <=
             2 * (gap - ctx.bond_reach)) {
-      h = ContactHistory{};
+      store_history(layout, fresh, entry);
       continue;
     }
+    ContactHistory h;
+    load_history(layout, entry, h);
     grain_wall_contact<Law>(p, wall, wall_row, ctx, i, p.radius[i] - sp.distance, sp.normal, h, fw,
                             tw, rec, st);
+    store_history(layout, h, entry);
   }
   return st;
 }

@@ -59,7 +59,8 @@ Simulation::Simulation(Particles g, std::vector<Wall> w, std::vector<Material> m
 }
 
 void Simulation::rebuild_wall_and_group_lists() {
-  rebuild_wall_lists(grains, walls, settings_.skin, wall_lists_, settings_.threads);
+  rebuild_wall_lists(grains, walls, settings_.skin, wall_lists_, settings_.threads,
+                     history_layout());
   rebuild_group_lists(groups_, wall_lists_, group_lists_);
 }
 
@@ -342,7 +343,7 @@ std::size_t bytes(const std::vector<T>& v) {
 std::vector<std::pair<std::string, std::size_t>> Simulation::memory_breakdown() const {
   const Particles& p = grains;
   std::size_t wall_lists = 0, mesh_lists = 0;
-  for (const WallContactList& l : wall_lists_) wall_lists += bytes(l.grain) + bytes(l.history);
+  for (const WallContactList& l : wall_lists_) wall_lists += bytes(l.grain) + l.history.bytes();
   for (const MeshContactList& l : mesh_lists_)
     mesh_lists += bytes(l.grain) + bytes(l.cand_start) + bytes(l.cand) + bytes(l.slots);
   const NeighbourList& nl = neighbours_;
@@ -492,7 +493,15 @@ void Simulation::restore(const CheckpointState& s) {
   if (walls_match && bodies_ && s.bodies.empty())
     walls_match = false;  // a bed checkpoint reused under bodies: the bodies start afresh
   if (walls_match) {
-    for (std::size_t w = 0; w < walls.size(); ++w) wall_lists_[w] = s.walls[w].state;
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      WallContactList& l = wall_lists_[w] = s.walls[w].state;
+      if (l.history.layout() == history_layout()) continue;
+      if (l.history.size() > 0)
+        throw InputError("checkpoint's contact history of wall '" + walls[w].name + "' keeps " +
+                         l.history.layout().names() + ", the scenario's sub-models " +
+                         history_layout().names());
+      l.history.relayout(history_layout());
+    }
     if (!restore_lists_and_bodies(s))
       throw InputError("checkpoint", "lists", "",
                        "the checkpoint's mesh or wall-group contact lists, bodies or joints do "

@@ -24,6 +24,25 @@ void carry_by_grain(const std::vector<std::uint32_t>& from_grain, const std::vec
   }
 }
 
+// As carry_by_grain, for a history store: `to` takes the layout `layout`.
+void carry_by_grain(const std::vector<std::uint32_t>& from_grain, const HistoryStore& from,
+                    const std::vector<std::uint32_t>& to_grain, HistoryStore& to,
+                    const HistoryLayout& layout) {
+  to = HistoryStore(layout);
+  to.resize(to_grain.size());
+  const bool same = from.layout() == layout;
+  std::size_t a = 0;
+  for (std::size_t b = 0; b < to_grain.size() && a < from_grain.size(); ++b) {
+    while (a < from_grain.size() && from_grain[a] < to_grain[b]) ++a;
+    if (a < from_grain.size() && from_grain[a] == to_grain[b]) {
+      if (same)
+        to.copy(b, from, a);
+      else
+        to.store(b, from.load(a));
+    }
+  }
+}
+
 // Contact slots, K per listed grain: the normal of each slot's last step (zero: free) and its
 // history, as (k,K,3) and (k,K,...) fields.
 template <std::size_t K>
@@ -61,7 +80,7 @@ bool grains_below(const std::vector<std::uint32_t>& grain, std::size_t n) {
 
 void WallContactList::serialize(StateArchive& ar) {
   ar.field("grain", grain, "1");  // grain slot, ascending
-  serialize_history(ar, history);
+  history.serialize(ar);
   if (ar.reading() && history.size() != grain.size()) ar.fail("grain and history differ in length");
 }
 
@@ -96,7 +115,8 @@ bool GroupContactList::fits(std::size_t grains, std::size_t members) const {
 }
 
 void rebuild_wall_lists(const Particles& p, const std::vector<Wall>& walls, double skin,
-                        std::vector<WallContactList>& lists, int threads) {
+                        std::vector<WallContactList>& lists, int threads,
+                        const HistoryLayout& layout) {
   lists.resize(walls.size());
   const std::size_t n = p.size();
   const int nt = std::max(1, threads);
@@ -118,7 +138,7 @@ void rebuild_wall_lists(const Particles& p, const std::vector<Wall>& walls, doub
     }
     WallContactList fresh;
     for (auto& v : part) fresh.grain.insert(fresh.grain.end(), v.begin(), v.end());
-    carry_by_grain(lists[w].grain, lists[w].history, fresh.grain, fresh.history);
+    carry_by_grain(lists[w].grain, lists[w].history, fresh.grain, fresh.history, layout);
     lists[w] = std::move(fresh);
   }
 }
@@ -152,7 +172,8 @@ void rebuild_group_lists(const std::vector<WallGroup>& groups,
     }
     carry_by_grain(lists[gi].grain, lists[gi].slots, fresh.grain, fresh.slots);
     lists[gi] = std::move(fresh);
-    for (std::uint32_t w : members) wall_lists[w] = {};
+    for (std::uint32_t w : members)
+      wall_lists[w] = {{}, HistoryStore(wall_lists[w].history.layout())};
   }
 }
 

@@ -14,8 +14,8 @@
 namespace regolith {
 
 struct WallContactList {
-  std::vector<std::uint32_t> grain;     // (k) grain slots, ascending
-  std::vector<ContactHistory> history;  // (k)
+  std::vector<std::uint32_t> grain;  // (k) grain slots, ascending
+  HistoryStore history;              // (k), the quantities of the sub-models in use
 
   void serialize(StateArchive& ar);  // a checkpoint's /lists/walls/NAME
 };
@@ -25,9 +25,11 @@ struct WallContactList {
 void rebuild_mesh_lists(const Particles& p, const std::vector<Wall>& walls, double skin,
                         std::vector<MeshContactList>& lists, int threads);
 
-// Rebuilds every wall's list from the current positions and wall poses, carrying history.
+// Rebuilds every wall's list from the current positions and wall poses, carrying history; the
+// lists keep the history quantities of `layout` (those of the sub-models in use).
 void rebuild_wall_lists(const Particles& p, const std::vector<Wall>& walls, double skin,
-                        std::vector<WallContactList>& lists, int threads);
+                        std::vector<WallContactList>& lists, int threads,
+                        const HistoryLayout& layout = HistoryLayout{});
 
 // Rebuilds each group's list from its members' lists just rebuilt by rebuild_wall_lists (a grain
 // with the members it is a candidate of), carrying each grain's slots, and empties the members'

@@ -490,9 +490,10 @@ CheckpointState some_state() {
   Named<WallContactList> floor;
   floor.name = "floor/left.part";
   floor.state.grain = {0, 3};
-  floor.state.history.resize(2);
-  floor.state.history[1].tangential_spring = Vec3(5e-7, 0, -5e-7);
-  floor.state.history[1].twisting_spring = -0.25;
+  std::vector<ContactHistory> floor_history(2);
+  floor_history[1].tangential_spring = Vec3(5e-7, 0, -5e-7);
+  floor_history[1].twisting_spring = -0.25;
+  floor.state.history.assign(floor_history);
   s.walls.push_back(floor);
   s.walls.push_back({"lid", {}});
   s.walls.push_back({"cube", {}});
@@ -604,7 +605,7 @@ TEST_F(IoTest, CheckpointRoundTripIsBitIdentical) {
   for (std::size_t i = 0; i < s.walls.size(); ++i) {
     EXPECT_EQ(r.walls[i].name, s.walls[i].name);
     EXPECT_EQ(r.walls[i].state.grain, s.walls[i].state.grain);
-    EXPECT_TRUE(same_bits(r.walls[i].state.history, s.walls[i].state.history));
+    EXPECT_TRUE(same_bits(r.walls[i].state.history.all(), s.walls[i].state.history.all()));
   }
   ASSERT_EQ(r.meshes.size(), 1u);
   EXPECT_EQ(r.meshes[0].name, "cube");
