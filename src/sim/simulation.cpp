@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "granular/contact_models/registry.hpp"
 #include "sim/force_passes.hpp"
 
 namespace regolith {
@@ -48,6 +49,7 @@ Simulation::Simulation(Particles g, std::vector<Wall> w, std::vector<Material> m
                          " m for the largest grain) must be below half the Verlet skin (" +
                          std::to_string(settings_.skin) + " m): lower it or raise timestep.skin");
   neighbours_.configure(grains.radius, settings_.skin);
+  neighbours_.history = HistoryStore(regolith::history_layout(pair_table_));
   diag_.wall_force.assign(walls.size(), Vec3::Zero());
   diag_.wall_torque.assign(walls.size(), Vec3::Zero());
   groups_ = find_wall_groups(walls);
@@ -57,7 +59,8 @@ Simulation::Simulation(Particles g, std::vector<Wall> w, std::vector<Material> m
 }
 
 void Simulation::rebuild_wall_and_group_lists() {
-  rebuild_wall_lists(grains, walls, settings_.skin, wall_lists_, settings_.threads);
+  rebuild_wall_lists(grains, walls, settings_.skin, wall_lists_, settings_.threads,
+                     history_layout());
   rebuild_group_lists(groups_, wall_lists_, group_lists_);
 }
 
@@ -340,7 +343,7 @@ std::size_t bytes(const std::vector<T>& v) {
 std::vector<std::pair<std::string, std::size_t>> Simulation::memory_breakdown() const {
   const Particles& p = grains;
   std::size_t wall_lists = 0, mesh_lists = 0;
-  for (const WallContactList& l : wall_lists_) wall_lists += bytes(l.grain) + bytes(l.history);
+  for (const WallContactList& l : wall_lists_) wall_lists += bytes(l.grain) + l.history.bytes();
   for (const MeshContactList& l : mesh_lists_)
     mesh_lists += bytes(l.grain) + bytes(l.cand_start) + bytes(l.cand) + bytes(l.slots);
   const NeighbourList& nl = neighbours_;
@@ -351,7 +354,7 @@ std::vector<std::pair<std::string, std::size_t>> Simulation::memory_breakdown() 
        bytes(p.radius) + bytes(p.mass) + bytes(p.inv_mass) + bytes(p.inv_inertia) +
            bytes(p.material) + bytes(p.id)},
       {"neighbour list: rows and partners", bytes(nl.row_start) + bytes(nl.partner)},
-      {"neighbour list: contact history", bytes(nl.history)},
+      {"neighbour list: contact history", nl.history.bytes()},
       {"neighbour list: reference positions, slabs",
        bytes(nl.reference_position) + bytes(nl.slab_start) + bytes(nl.slab_rows)},
       {"wall candidate lists", wall_lists},
@@ -474,6 +477,9 @@ void Simulation::restore(const CheckpointState& s) {
   step_index_ = s.step;
   last_rebuild_time_ = s.last_rebuild_time;
   wall_list_drift_ = s.wall_list_drift;
+  if (s.pairs.history.layout() != neighbours_.history.layout())
+    throw InputError("checkpoint's contact history keeps " + s.pairs.history.layout().names() +
+                     ", the scenario's sub-models " + neighbours_.history.layout().names());
   neighbours_.configure(grains.radius, settings_.skin);
   static_cast<PairList&>(neighbours_) = s.pairs;
   neighbours_.assign_slabs();
@@ -487,7 +493,15 @@ void Simulation::restore(const CheckpointState& s) {
   if (walls_match && bodies_ && s.bodies.empty())
     walls_match = false;  // a bed checkpoint reused under bodies: the bodies start afresh
   if (walls_match) {
-    for (std::size_t w = 0; w < walls.size(); ++w) wall_lists_[w] = s.walls[w].state;
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      WallContactList& l = wall_lists_[w] = s.walls[w].state;
+      if (l.history.layout() == history_layout()) continue;
+      if (l.history.size() > 0)
+        throw InputError("checkpoint's contact history of wall '" + walls[w].name + "' keeps " +
+                         l.history.layout().names() + ", the scenario's sub-models " +
+                         history_layout().names());
+      l.history.relayout(history_layout());
+    }
     if (!restore_lists_and_bodies(s))
       throw InputError("checkpoint", "lists", "",
                        "the checkpoint's mesh or wall-group contact lists, bodies or joints do "

@@ -18,10 +18,11 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "granular/contact_models/registry.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_output.hpp"
-#include "sim/recorders.hpp"
 #include "sim/checkpoint_state.hpp"
+#include "sim/recorders.hpp"
 
 namespace regolith {
 namespace {
@@ -480,17 +481,19 @@ CheckpointState some_state() {
   s.pairs.reference_position = s.particles.position;
   s.pairs.row_start = {0, 2, 3, 3, 3};
   s.pairs.partner = {1, 2, 3};
-  s.pairs.history.resize(3);
-  s.pairs.history[0].tangential_spring = Vec3(1e-9, -2e-9, 3e-12);
-  s.pairs.history[1].rolling_spring = Vec3(-0.0, 4e-8, nan_payload);
-  s.pairs.history[2].twisting_spring = 1.0 / 7.0;
-  s.pairs.history[2].closing_speed = -0.25;
+  std::vector<ContactHistory> pair_history(3);
+  pair_history[0].tangential_spring = Vec3(1e-9, -2e-9, 3e-12);
+  pair_history[1].rolling_spring = Vec3(-0.0, 4e-8, nan_payload);
+  pair_history[2].twisting_spring = 1.0 / 7.0;
+  pair_history[2].closing_speed = -0.25;
+  s.pairs.history.assign(pair_history);
   Named<WallContactList> floor;
   floor.name = "floor/left.part";
   floor.state.grain = {0, 3};
-  floor.state.history.resize(2);
-  floor.state.history[1].tangential_spring = Vec3(5e-7, 0, -5e-7);
-  floor.state.history[1].twisting_spring = -0.25;
+  std::vector<ContactHistory> floor_history(2);
+  floor_history[1].tangential_spring = Vec3(5e-7, 0, -5e-7);
+  floor_history[1].twisting_spring = -0.25;
+  floor.state.history.assign(floor_history);
   s.walls.push_back(floor);
   s.walls.push_back({"lid", {}});
   s.walls.push_back({"cube", {}});
@@ -597,12 +600,12 @@ TEST_F(IoTest, CheckpointRoundTripIsBitIdentical) {
   EXPECT_TRUE(same_bits(r.pairs.reference_position, s.pairs.reference_position));
   EXPECT_EQ(r.pairs.row_start, s.pairs.row_start);
   EXPECT_EQ(r.pairs.partner, s.pairs.partner);
-  EXPECT_TRUE(same_bits(r.pairs.history, s.pairs.history));
+  EXPECT_TRUE(same_bits(r.pairs.history.all(), s.pairs.history.all()));
   ASSERT_EQ(r.walls.size(), s.walls.size());
   for (std::size_t i = 0; i < s.walls.size(); ++i) {
     EXPECT_EQ(r.walls[i].name, s.walls[i].name);
     EXPECT_EQ(r.walls[i].state.grain, s.walls[i].state.grain);
-    EXPECT_TRUE(same_bits(r.walls[i].state.history, s.walls[i].state.history));
+    EXPECT_TRUE(same_bits(r.walls[i].state.history.all(), s.walls[i].state.history.all()));
   }
   ASSERT_EQ(r.meshes.size(), 1u);
   EXPECT_EQ(r.meshes[0].name, "cube");
@@ -646,6 +649,36 @@ TEST_F(IoTest, EmptyCheckpointRoundTrips) {
   EXPECT_TRUE(r.walls.empty());
   EXPECT_TRUE(r.bodies.empty());
   EXPECT_EQ(r.threads, 1);
+}
+
+TEST_F(IoTest, CheckpointKeepsOnlyTheHistoryOfTheSubModelsInUse) {
+  // the bench law (Hooke, linear_history, sds rolling, no twisting): 7 doubles an entry
+  ContactModelChoice bench;
+  bench.rolling = RollingModel::kSds;
+  const HistoryLayout layout = history_layout(bench);
+  EXPECT_EQ(layout.stride, 7);
+  EXPECT_EQ(layout.twisting, -1);
+  ContactModelChoice hooke;
+  hooke.tangential = TangentialModel::kNone;
+  EXPECT_EQ(history_layout(hooke), HistoryLayout::of(false, false, false, true));
+  EXPECT_EQ(history_layout(hooke).stride, 1);
+
+  CheckpointState s = some_state();
+  std::vector<ContactHistory> full = s.pairs.history.all();
+  s.pairs.history.relayout(layout);
+  const fs::path path = dir_ / "bench_law.h5";
+  write_checkpoint(path, s);
+  {
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    EXPECT_GT(H5Lexists(f, "/lists/pairs/history/rolling_spring", H5P_DEFAULT), 0);
+    EXPECT_EQ(H5Lexists(f, "/lists/pairs/history/twisting_spring", H5P_DEFAULT), 0);
+    H5Fclose(f);
+  }
+  const CheckpointState r = read_checkpoint(path);
+  EXPECT_EQ(r.pairs.history.layout(), layout);
+  for (ContactHistory& h : full) h.twisting_spring = 0.0;  // not kept: as for a fresh contact
+  EXPECT_TRUE(same_bits(r.pairs.history.all(), full));
 }
 
 // The InputError raised by read_checkpoint(path), or "" if none was raised.
