@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <utility>
 
 #include "granular/pair_geometry.hpp"
@@ -256,79 +255,124 @@ std::uint64_t spread2(std::uint64_t x) {
   return x;
 }
 
+// Cell index c = x / cell along one axis, clamped to the 21 bits of a Morton coordinate.
+std::uint64_t morton_cell(double x, double cell) {
+  return std::uint64_t(std::clamp(std::floor(x / cell), 0.0, double(0x1fffff)));
+}
+
 }  // namespace
+
+std::vector<std::uint32_t> NeighbourList::spatial_order(const std::vector<Vec3>& x) const {
+  const std::size_t n = x.size();
+  std::vector<std::uint32_t> perm(n);
+  for (std::size_t i = 0; i < n; ++i) perm[i] = std::uint32_t(i);
+  if (n == 0 || large_.size() != n) return perm;
+  // The slabs assign_slabs cuts from these positions: one grid cell (2 r_grid + skin, or
+  // coarser) thick across the longest side. Across a slab, cells of 2 r_grid (a grain's width).
+  const Grid g = Grid::of(x, large_, 2.0 * grid_radius_ + skin_);
+  const int axis = (g.nx >= g.ny && g.nx >= g.nz) ? 0 : (g.ny >= g.nz ? 1 : 2);
+  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  const double cell = grid_radius_ > 0 ? 2.0 * grid_radius_ : g.cell;
+  // (key, old slot): the slot breaks ties, so the order is stable
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    int c[3];
+    g.index(x[i], c[0], c[1], c[2]);
+    const Vec3 d = x[i] - g.lo;
+    key[i] = {std::uint64_t(c[axis]) << 42 | spread2(morton_cell(d[u], cell)) |
+                  spread2(morton_cell(d[v], cell)) << 1,
+              std::uint32_t(i)};
+  }
+  std::sort(key.begin(), key.end());
+  for (std::size_t k = 0; k < n; ++k) perm[k] = key[k].second;
+  return perm;
+}
+
+void NeighbourList::permute(const std::vector<std::uint32_t>& perm) {
+  const std::size_t n = perm.size();
+  std::vector<std::uint32_t> slot(n);  // the new slot of each old slot
+  for (std::size_t k = 0; k < n; ++k) slot[perm[k]] = std::uint32_t(k);
+  if (reference_position.size() == n) Particles::permute_arrays(perm, reference_position);
+  if (large_.size() == n) {
+    Particles::permute_arrays(perm, large_);
+    large_slots_.clear();
+    for (std::size_t i = 0; i < n; ++i)
+      if (large_[i]) large_slots_.push_back(std::uint32_t(i));
+  }
+  if (row_start.size() == n + 1) {
+    // the owner of a pair under the new slots: the large grain of a mixed pair, else the smaller
+    const bool have_large = large_.size() == n;
+    auto a_owns = [&](std::uint32_t a, std::uint32_t b) {
+      if (have_large && large_[a] != large_[b]) return large_[a] != 0;
+      return a < b;
+    };
+    const std::size_t pairs = partner.size();
+    std::vector<std::uint32_t> start(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+        const std::uint32_t a = slot[i], b = slot[partner[k]];
+        ++start[(a_owns(a, b) ? a : b) + 1];
+      }
+    for (std::size_t r = 0; r < n; ++r) start[r + 1] += start[r];
+    // source[q]: the old index of the entry that goes to new index q
+    std::vector<std::uint32_t> source(pairs), next_partner(pairs);
+    {
+      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+          const std::uint32_t a = slot[i], b = slot[partner[k]];
+          const bool keep = a_owns(a, b);
+          if (!keep && history[k].begun())  // seen from the other grain (see the header)
+            history[k].tangential_spring = -history[k].tangential_spring;
+          const std::uint32_t q = fill[keep ? a : b]++;
+          source[q] = k;
+          next_partner[q] = keep ? b : a;
+        }
+    }
+    // each row by partner (rows are short: insertion sort)
+    for (std::size_t r = 0; r < n; ++r)
+      for (std::uint32_t q = start[r] + 1; q < start[r + 1]; ++q)
+        for (std::uint32_t t = q; t > start[r] && next_partner[t - 1] > next_partner[t]; --t) {
+          std::swap(next_partner[t - 1], next_partner[t]);
+          std::swap(source[t - 1], source[t]);
+        }
+    // history[q] = old history[source[q]], in place along each cycle of the permutation
+    for (std::size_t first = 0; first < pairs; ++first) {
+      if (source[first] == first) continue;  // in place, or its cycle is done
+      const ContactHistory kept = history[first];
+      std::size_t q = first;
+      for (;;) {
+        const std::size_t from = source[q];
+        source[q] = std::uint32_t(q);
+        if (from == first) {
+          history[q] = kept;
+          break;
+        }
+        history[q] = history[from];
+        q = from;
+      }
+    }
+    row_start.swap(start);
+    partner.swap(next_partner);
+  }
+  assign_slabs();
+}
 
 std::vector<std::uint32_t> sort_spatially(Particles& p, double skin,
                                           std::vector<std::uint32_t>& row_start,
                                           std::vector<std::uint32_t>& partner,
                                           std::vector<ContactHistory>& history) {
-  const std::size_t n = p.size();
-  std::vector<std::uint32_t> perm(n);
-  if (n == 0) return perm;
-  // history by pair of ids, from the old rows
-  std::map<std::pair<std::int64_t, std::int64_t>, ContactHistory> by_ids;
-  if (row_start.size() == n + 1)
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
-        const std::int64_t a = p.id[i], b = p.id[partner[k]];
-        const ContactHistory& h = history[k];
-        if (h.begun()) by_ids[{std::min(a, b), std::max(a, b)}] = h;
-      }
-  // Slab-major order: the slabs the neighbour list will cut (one cell of 2 r_grid + skin thick
-  // across the longest side, neighbour_list.hpp), each along a 2-D Morton curve of cells of
-  // 2 r_grid across it, so that the pair pass's threads, which walk the list slab by slab, read
-  // memory in order.
-  std::vector<double> sorted = p.radius;
-  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
-  const double large = 4.0 * sorted[n / 2];  // as NeighbourList::configure's default
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  double r_grid = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    lo = lo.cwiseMin(p.position[i]);
-    hi = hi.cwiseMax(p.position[i]);
-    if (p.radius[i] <= large) r_grid = std::max(r_grid, p.radius[i]);
-  }
-  const Vec3 ext = hi - lo;
-  const int axis = (ext.x() >= ext.y() && ext.x() >= ext.z()) ? 0 : (ext.y() >= ext.z() ? 1 : 2);
-  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-  const double slab = 2 * r_grid + skin, cell = 2 * r_grid;
-  std::vector<std::uint64_t> key(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 c = p.position[i] - lo;
-    key[i] = std::uint64_t(c[axis] / slab) << 42 | spread2(std::uint64_t(c[u] / cell)) |
-             spread2(std::uint64_t(c[v] / cell)) << 1;
-    perm[i] = static_cast<std::uint32_t>(i);
-  }
-  std::stable_sort(perm.begin(), perm.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
-  Particles q;
-  q.reserve(n);
-  for (std::uint32_t k : perm) {
-    q.position.push_back(p.position[k]);
-    q.velocity.push_back(p.velocity[k]);
-    q.spin.push_back(p.spin[k]);
-    q.force.push_back(p.force[k]);
-    q.torque.push_back(p.torque[k]);
-    q.radius.push_back(p.radius[k]);
-    q.mass.push_back(p.mass[k]);
-    q.inv_mass.push_back(p.inv_mass[k]);
-    q.inv_inertia.push_back(p.inv_inertia[k]);
-    q.material.push_back(p.material[k]);
-    q.id.push_back(p.id[k]);
-  }
-  p = std::move(q);
   NeighbourList nl;
   nl.configure(p.radius, skin);
-  nl.rebuild(p, 1);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-      const std::int64_t a = p.id[i], b = p.id[nl.partner[k]];
-      auto it = by_ids.find({std::min(a, b), std::max(a, b)});
-      if (it != by_ids.end()) nl.history[k] = it->second;
-    }
-  row_start = std::move(nl.row_start);
-  partner = std::move(nl.partner);
-  history = std::move(nl.history);
+  const std::vector<std::uint32_t> perm = nl.spatial_order(p.position);
+  p.permute(perm);
+  nl.row_start.swap(row_start);
+  nl.partner.swap(partner);
+  nl.history.swap(history);
+  nl.permute(perm);
+  nl.row_start.swap(row_start);
+  nl.partner.swap(partner);
+  nl.history.swap(history);
   return perm;
 }
 

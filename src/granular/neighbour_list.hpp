@@ -39,6 +39,24 @@ class NeighbourList {
   // rebuild() does it, and a restored list calls it.
   void assign_slabs();
 
+  // The grains' memory order for this list: slab by slab (the slabs assign_slabs cuts from
+  // positions x), each slab along a 2-D Morton (Z-order) curve of cells 2 r_grid wide across it,
+  // so that grains close in space are close in memory and each slab's rows are one stretch of
+  // it, read in order by the pair pass. Returns perm: new slot k would hold old slot perm[k].
+  // Ties keep their slot order, so sorted grains give the identity.
+  std::vector<std::uint32_t> spatial_order(const std::vector<Vec3>& x) const;
+
+  // The list follows the grains through a permutation (new slot k holds old slot perm[k]): the
+  // reference positions and the large grains move with them; each entry keeps its history and
+  // goes to the row of its owner under the new slots (the smaller slot, or the large grain),
+  // rows sorted by partner as a rebuild leaves them. An entry whose owner changes sees the pair
+  // from the other side: n and the relative velocity change sign, so its tangential spring does
+  // too, while the rolling spring (from -R (w_i - w_j) x n), the twist angle (from
+  // (w_i - w_j) . n) and the closing speed do not. The pairs are those of the last rebuild, so
+  // the rebuild schedule is unchanged. Memory: 8 bytes a pair beside the list, no copy of the
+  // history (it is permuted in place along the cycles of the permutation).
+  void permute(const std::vector<std::uint32_t>& perm);
+
   std::size_t pair_count() const { return partner.size(); }
   std::size_t slab_count() const { return slab_start.empty() ? 0 : slab_start.size() - 1; }
   const std::vector<std::uint32_t>& large_slots() const { return large_slots_; }
@@ -71,15 +89,19 @@ class NeighbourList {
 
 namespace regolith {
 
-// Reorders grains slab by slab (the neighbour list's slabs across the longest side), each slab
-// along a 2-D Morton (Z-order) curve of cells, so that grains close in space are close in
-// memory and each slab's rows are nearly one stretch of it: the contact pass then reads
-// partners from cache. `row_start`, `partner` and
-// `history` (CSR by owner, as NeighbourList) are rebuilt for the new order; each pair keeps its
-// history (matched by grain ids). Returns the permutation: new slot k holds old slot perm[k].
+// Reorders grains in the memory order of a neighbour list with this skin
+// (NeighbourList::spatial_order), in place. `row_start`, `partner` and `history` (CSR by owner,
+// as NeighbourList; empty if there is none) follow the grains (NeighbourList::permute). Returns
+// the permutation: new slot k holds old slot perm[k].
 std::vector<std::uint32_t> sort_spatially(Particles& p, double skin,
                                           std::vector<std::uint32_t>& row_start,
                                           std::vector<std::uint32_t>& partner,
                                           std::vector<ContactHistory>& history);
+// The same for grains without a list.
+inline std::vector<std::uint32_t> sort_spatially(Particles& p, double skin) {
+  std::vector<std::uint32_t> row_start, partner;
+  std::vector<ContactHistory> history;
+  return sort_spatially(p, skin, row_start, partner, history);
+}
 
 }  // namespace regolith

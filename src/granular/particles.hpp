@@ -1,8 +1,12 @@
 // Spherical grains stored as a structure of arrays: one flat array per quantity, indexed by
-// particle slot. Slots are stable for the whole run; `id` is the user-visible identity.
+// particle slot. `id` is the user-visible identity, stable for the whole run; slots are not:
+// grains are kept in memory order along the neighbour list's slabs (granular/neighbour_list.hpp,
+// sort_spatially) and re-sorted now and then during a run (Simulation::resort), so everything
+// user-facing (output rows, probes, contact records) goes through the ids.
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/types.hpp"
@@ -55,6 +59,27 @@ struct Particles {
     inv_inertia.reserve(n);
     material.reserve(n);
     id.reserve(n);
+  }
+
+  // Reorders every array: new slot k holds the grain of old slot perm[k]. In place, array by
+  // array, through one scratch array per element type (24 bytes a grain at most beside the
+  // grains' own 162), not a second copy of the grains.
+  void permute(const std::vector<std::uint32_t>& perm) {
+    permute_arrays(perm, position, velocity, spin, force, torque);
+    permute_arrays(perm, radius, mass, inv_mass, inv_inertia);
+    permute_arrays(perm, material);
+    permute_arrays(perm, id);
+  }
+
+  // a[k] = a_old[perm[k]] for each array given, all of element type T.
+  template <class T, class... Arrays>
+  static void permute_arrays(const std::vector<std::uint32_t>& perm, std::vector<T>& first,
+                             Arrays&... rest) {
+    std::vector<T> scratch(perm.size());
+    for (std::vector<T>* a : {&first, &rest...}) {
+      for (std::size_t k = 0; k < perm.size(); ++k) scratch[k] = (*a)[perm[k]];
+      std::swap(*a, scratch);  // scratch now holds the old array, to be overwritten next
+    }
   }
 };
 

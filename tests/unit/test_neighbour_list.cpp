@@ -95,42 +95,73 @@ TEST(NeighbourList, HistorySurvivesRebuild) {
   EXPECT_GT(carried, 100u);
 }
 
+// The sort permutes the grains and carries the list with it: the same pairs (brute force),
+// owned as a rebuild owns them, rows sorted by partner, and each pair's history with it. A pair
+// whose owner changes sees it from the other side (n and the relative velocity reversed): its
+// tangential spring changes sign, its rolling spring and twist angle do not. Afterwards each
+// slab's rows are one stretch of slots, and sorting again changes nothing.
 TEST(NeighbourList, SpatialSortKeepsPairsAndHistory) {
-  Particles p = random_bed(1200, 0.5e-2, 1.5e-2, false, 5);
+  Particles p = random_bed(1200, 0.5e-2, 1.5e-2, true, 5);  // with two large grains
   const double skin = 0.2e-2;
   NeighbourList nl;
   nl.configure(p.radius, skin);
   nl.rebuild(p, 1);
-  // tag each pair's history with its ids
-  std::map<std::pair<std::int64_t, std::int64_t>, double> tag;
+  // tag each pair's history with its ids; the tangential spring as seen from the owner
+  auto tag = [](std::int64_t a, std::int64_t b) {
+    return Vec3(double(std::min(a, b)), double(std::max(a, b)), 1.0);
+  };
+  std::size_t pairs = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
       const auto a = p.id[i], b = p.id[nl.partner[k]];
-      nl.history[k].twisting_spring = double(std::min(a, b)) * 1e5 + double(std::max(a, b));
-      nl.history[k].closing_speed = 0.0;  // a contact that has begun (its history is carried)
-      tag[{std::min(a, b), std::max(a, b)}] = nl.history[k].twisting_spring;
+      ContactHistory& h = nl.history[k];
+      h.tangential_spring = (a < b ? 1.0 : -1.0) * tag(a, b);
+      h.rolling_spring = 2.0 * tag(a, b);
+      h.twisting_spring = double(std::min(a, b)) * 1e5 + double(std::max(a, b));
+      h.closing_speed = 0.0;  // a contact that has begun
+      ++pairs;
     }
   std::vector<std::uint32_t> rows = nl.row_start, partners = nl.partner;
   std::vector<ContactHistory> hist = nl.history;
   const Particles before = p;
   const auto perm = sort_spatially(p, skin, rows, partners, hist);
-  // same grains, permuted; spatial neighbours close in memory
+  std::size_t moved = 0;
   for (std::size_t k = 0; k < p.size(); ++k) {
     ASSERT_EQ(p.id[k], before.id[perm[k]]);
     ASSERT_EQ(p.position[k], before.position[perm[k]]);
+    ASSERT_EQ(p.radius[k], before.radius[perm[k]]);
+    moved += perm[k] != k;
   }
+  EXPECT_GT(moved, p.size() / 2) << "random grains are far from memory order";
   NeighbourList fresh;
   fresh.row_start = rows;
   fresh.partner = partners;
   EXPECT_EQ(listed(fresh, p.size()), brute_force(p, skin));
-  std::size_t checked = 0;
+  NeighbourList after;  // the list a rebuild makes for the sorted grains
+  after.configure(p.radius, skin);
+  after.rebuild(p, 1);
+  EXPECT_EQ(after.row_start, rows) << "owned as a rebuild owns them";
+  EXPECT_EQ(after.partner, partners) << "rows sorted by partner";
+  std::size_t flipped = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::uint32_t k = rows[i]; k < rows[i + 1]; ++k) {
       const auto a = p.id[i], b = p.id[partners[k]];
-      ASSERT_EQ(hist[k].twisting_spring, tag.at({std::min(a, b), std::max(a, b)}));
-      ++checked;
+      ASSERT_EQ(hist[k].tangential_spring, (a < b ? 1.0 : -1.0) * tag(a, b));
+      ASSERT_EQ(hist[k].rolling_spring, 2.0 * tag(a, b));
+      ASSERT_EQ(hist[k].twisting_spring, double(std::min(a, b)) * 1e5 + double(std::max(a, b)));
+      flipped += a > b;
     }
-  EXPECT_EQ(checked, tag.size());
+  EXPECT_EQ(hist.size(), pairs);
+  EXPECT_GT(flipped, pairs / 10) << "owners changed for many pairs";
+  // each slab's rows one stretch of slots (large grains, kept out of the slabs, aside)
+  for (std::size_t q = 1; q < after.slab_rows.size(); ++q) {
+    ASSERT_LT(after.slab_rows[q - 1], after.slab_rows[q]);
+    for (std::uint32_t s = after.slab_rows[q - 1] + 1; s < after.slab_rows[q]; ++s)
+      ASSERT_TRUE(after.is_large(s)) << "slot " << s << " between the rows of its slabs";
+  }
+  EXPECT_EQ(after.large_count(), 2u);
+  const auto again = sort_spatially(p, skin, rows, partners, hist);
+  for (std::size_t k = 0; k < p.size(); ++k) ASSERT_EQ(again[k], k);
 }
 
 }  // namespace
