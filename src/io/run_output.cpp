@@ -124,6 +124,11 @@ hid_t native_type(NumberType t) {
   return H5T_NATIVE_DOUBLE;
 }
 
+// Bytes of one number of a type.
+std::size_t number_bytes(NumberType t) {
+  return t == NumberType::kUInt16 ? 2 : 8;
+}
+
 // XDMF's NumberType and Precision (bytes) of a stored type.
 std::pair<const char*, const char*> xdmf_type(NumberType t) {
   switch (t) {
@@ -218,6 +223,53 @@ struct RunOutput::Impl : hdf5::CheckedWriter {
   Hid c_time, c_step, c_body, c_grain, c_point, c_normal, c_force, c_overlap;
   Hid ts_time, ts_step;
   std::vector<Hid> ts_columns;  // same order as `columns`
+
+  // Rows in ascending grain id: row k of /grains/* and of every snapshot is the same grain,
+  // whatever slot the simulation keeps it in (it re-sorts its grains now and then).
+  std::vector<std::int64_t> row_id;     // (N) the grains' ids, ascending
+  std::vector<std::uint32_t> row_slot;  // (N) the slot of each row in the grains last given
+  std::vector<std::int64_t> slot_id;    // (N) those grains' ids by slot, to notice a re-sort
+  bool rows_are_slots = true;           // row_slot is the identity
+  std::vector<unsigned char> gathered;  // one field's values in row order
+
+  // row_slot for these grains; on the first call, row_id. Throws std::invalid_argument if two
+  // grains share an id, or if the grains are not those of the first call.
+  void order_rows(const Particles& g) {
+    if (!row_id.empty() && g.id == slot_id) return;  // same slots as last time
+    if (g.id.size() != n_grains)
+      throw std::invalid_argument("RunOutput: " + std::to_string(g.id.size()) +
+                                  " grain ids, the run file holds " + std::to_string(n_grains));
+    slot_id = g.id;
+    row_slot.resize(g.id.size());
+    for (std::size_t k = 0; k < row_slot.size(); ++k) row_slot[k] = std::uint32_t(k);
+    const std::int64_t* id = g.id.data();
+    std::stable_sort(row_slot.begin(), row_slot.end(),
+                     [id](std::uint32_t a, std::uint32_t b) { return id[a] < id[b]; });
+    const bool first = row_id.empty();
+    if (first) row_id.resize(row_slot.size());
+    rows_are_slots = true;
+    for (std::size_t k = 0; k < row_slot.size(); ++k) {
+      const std::int64_t i = id[row_slot[k]];
+      if (k > 0 && i == id[row_slot[k - 1]])
+        throw std::invalid_argument("RunOutput: two grains have the id " + std::to_string(i));
+      if (first) row_id[k] = i;
+      if (i != row_id[k])
+        throw std::invalid_argument("RunOutput: grain id " + std::to_string(i) +
+                                    " is not among the run file's grains");
+      rows_are_slots = rows_are_slots && row_slot[k] == k;
+    }
+  }
+
+  // A field's values in row order: `v` itself while rows are slots, else gathered.
+  const void* in_rows(const GrainField& f, const FieldView& v) {
+    if (rows_are_slots) return v.data;
+    const std::size_t bytes = std::size_t(f.width) * number_bytes(f.type);
+    gathered.resize(row_slot.size() * bytes);
+    const unsigned char* from = static_cast<const unsigned char*>(v.data);
+    for (std::size_t k = 0; k < row_slot.size(); ++k)
+      std::copy_n(from + std::size_t(row_slot[k]) * bytes, bytes, gathered.data() + k * bytes);
+    return gathered.data();
+  }
 
   std::vector<double> snapshot_times;  // s, one per snapshot written, for the XDMF file
   hsize_t rows_in_file = 0;            // time-series rows already in HDF5
@@ -519,6 +571,7 @@ RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
   o.write_names(o.file, "materials", material_names,
                 "material names; /grains/material indexes this list");
 
+  o.order_rows(grains);
   {  // constant per-grain fields, written now
     Hid g = o.checked(H5Gcreate2(o.file, "grains", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                       "create group /grains");
@@ -526,8 +579,9 @@ RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
       if (f.every_snapshot) continue;
       const hsize_t dims[2] = {n, 3};
       o.write_fixed(g, f.name.c_str(), stored_type(f.type), native_type(f.type),
-                    f.width == 3 ? 2 : 1, dims, f.view(grains).data, f.unit,
-                    f.description + (f.width == 3 ? ", (slot, xyz)" : ", by slot"));
+                    f.width == 3 ? 2 : 1, dims, o.in_rows(f, f.view(grains)), f.unit,
+                    f.description + (f.width == 3 ? ", (grain, xyz) in ascending id order"
+                                                  : ", by grain in ascending id order"));
     }
   }
 
@@ -545,7 +599,8 @@ RunOutput::RunOutput(const std::filesystem::path& dir, const std::string& stem,
       o.snap_fields.back() = o.create_extensible(
           g, f.name, stored_type(f.type), f.width == 3 ? 3 : 2, tail, 1, kSnapshotGzipLevel,
           H5P_DEFAULT, f.unit,
-          f.description + (f.width == 3 ? ", (snapshot, slot, xyz)" : ", (snapshot, slot)"));
+          f.description + (f.width == 3 ? ", (snapshot, grain, xyz), grains in ascending id order"
+                                        : ", (snapshot, grain), grains in ascending id order"));
     }
   }
 
@@ -707,12 +762,13 @@ void RunOutput::write_snapshot(double time_s, std::int64_t step, const Particles
           "RunOutput::write_snapshot: " + std::to_string(views.back().grains) + " grains in " +
           f.name + ", the run file holds " + std::to_string(o.n_grains));
   }
+  o.order_rows(grains);
   QuietHdf5Errors quiet;
   const hsize_t s = o.snapshot_times.size();
   for (std::size_t k = 0; k < o.fields.size(); ++k)
     if (o.fields[k].every_snapshot)
       o.append(o.snap_fields[k], o.fields[k].width == 3 ? 3 : 2, s, 1,
-               native_type(o.fields[k].type), views[k].data,
+               native_type(o.fields[k].type), o.in_rows(o.fields[k], views[k]),
                ("/snapshots/" + o.fields[k].name).c_str());
   for (std::size_t m = 0; m < o.meshes.size(); ++m)
     o.append(o.snap_mesh_vertices[m], 3, s, 1, H5T_NATIVE_DOUBLE, mesh_vertices[m].data(),

@@ -28,9 +28,11 @@ struct FieldView {
 
 // One per-grain field of the run file. A constant field is written once, when the file is
 // created, as /grains/NAME, (N) or (N,3); a sampled one with every snapshot, as /snapshots/NAME,
-// (S,N) or (S,N,3). The XDMF file shows each as an attribute of the grains, except the sampled
-// field `position`, which is their geometry and must be there. The fields of a run are the
-// grain recorders of src/sim/recorders.cpp (`grain_fields()`).
+// (S,N) or (S,N,3). Grains are rows in ascending id order (Particles::id), whatever their slots:
+// row k of every dataset is the same grain, also after the simulation re-sorts its grains. The XDMF
+// file shows each as an attribute of the grains, except the sampled field `position`, which is
+// their geometry and must be there. The fields of a run are the grain recorders of
+// src/sim/recorders.cpp (`grain_fields()`).
 struct GrainField {
   std::string name;  // e.g. "radius", "position"
   std::string unit;  // e.g. "m"
@@ -72,7 +74,8 @@ class RunOutput {
  public:
   // Creates DIR (if needed), DIR/STEM.h5, DIR/STEM.xdmf and DIR/STEM_timeseries.csv.
   // The constant fields among `fields` are taken from `grains` now; every later snapshot must
-  // have the same number of grains.
+  // have the same grains (the same ids, in any slots). Throws std::invalid_argument if two
+  // grains share an id.
   RunOutput(const std::filesystem::path& dir, const std::string& stem,
             const std::string& resolved_scenario_toml,
             const std::vector<std::string>& material_names, const Particles& grains,

@@ -276,6 +276,45 @@ TEST_F(IoTest, RunFileHoldsExactlyWhatWasWritten) {
   H5Fclose(f);
 }
 
+// Rows are grains in ascending id order, whatever their slots: grains given in another slot
+// order (as after a re-sort), even at creation, give the same rows; row k of /grains/* and of
+// every snapshot is the same grain.
+TEST_F(IoTest, RowsAreGrainsInIdOrderWhateverTheirSlots) {
+  Particles p = some_grains();  // ids 10..13 in slots 0..3
+  std::swap(p.id[0], p.id[3]);  // ids 13, 11, 12, 10: rows are slots 3, 1, 2, 0
+  const Particles first = p;
+  std::vector<double> expected;  // (snapshot, row, xyz)
+  {
+    RunOutput out(dir_, "run", kToml, {"basalt"}, p, grain_fields(), kColumns);
+    out.write_snapshot(0.0, 0, p);
+    for (std::uint32_t s : {3u, 1u, 2u, 0u})
+      expected.insert(expected.end(), p.position[s].data(), p.position[s].data() + 3);
+    p.permute({2, 0, 3, 1});  // slots now hold ids 12, 13, 10, 11
+    for (Vec3& x : p.position) x += Vec3(1, 2, 3);
+    out.write_snapshot(1.0, 1, p);
+    for (std::uint32_t s : {3u, 1u, 2u, 0u}) {  // each grain of the first snapshot, moved
+      const Vec3 x = first.position[s] + Vec3(1, 2, 3);
+      expected.insert(expected.end(), x.data(), x.data() + 3);
+    }
+    Particles other = p;
+    other.id[0] = 99;  // not a grain of this run
+    EXPECT_THROW(out.write_snapshot(2.0, 2, other), std::invalid_argument);
+  }
+  const hid_t f = H5Fopen((dir_ / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(read_all<std::int64_t>(f, "/grains/id", H5T_NATIVE_INT64),
+            (std::vector<std::int64_t>{10, 11, 12, 13}));
+  EXPECT_EQ(
+      read_all<double>(f, "/grains/radius", H5T_NATIVE_DOUBLE),
+      (std::vector<double>{first.radius[3], first.radius[1], first.radius[2], first.radius[0]}));
+  EXPECT_EQ(read_all<double>(f, "/snapshots/position", H5T_NATIVE_DOUBLE), expected);
+  H5Fclose(f);
+  Particles twins = some_grains();
+  twins.id[1] = twins.id[2];
+  EXPECT_THROW(RunOutput(dir_, "twins", kToml, {"basalt"}, twins, grain_fields(), kColumns),
+               std::invalid_argument);
+}
+
 TEST_F(IoTest, XdmfNamesEverySnapshotAndTheH5File) {
   Particles p = some_grains();
   Written w;
@@ -434,7 +473,7 @@ TEST_F(IoTest, AnotherGrainFieldIsWrittenAndShown) {
   EXPECT_EQ(read_all<double>(f, "/snapshots/mass", H5T_NATIVE_DOUBLE), mass);
   EXPECT_EQ(read_string_attribute(f, "/snapshots/mass", "unit"), "kg");
   EXPECT_EQ(read_string_attribute(f, "/snapshots/mass", "description"),
-            "grain mass, (snapshot, slot)");
+            "grain mass, (snapshot, grain), grains in ascending id order");
   H5Fclose(f);
 }
 
