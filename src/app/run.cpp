@@ -39,14 +39,16 @@ PenetrationProbe make_probe(const ProbeSpec& spec, const Scenario& s, const Setu
     std::size_t k = 0;
     while (s.grains[k].name != spec.grain) ++k;
     probe.name = spec.grain;
-    probe.slot = setup.named_grain[k];
-    x = p.position[probe.slot];
-    column = p.radius[probe.slot];
+    probe.grain = setup.named_grain[k];
+    const std::size_t i = sim.slot_of(probe.grain);
+    x = p.position[i];
+    column = p.radius[i];
   }
   if (spec.column_radius > 0) column = spec.column_radius;
   std::vector<double> tops;
-  for (std::size_t i = 0; i < setup.bed_grains; ++i)
-    if (std::hypot(p.position[i].x() - x.x(), p.position[i].y() - x.y()) < column)
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.id[i] >= 0 && p.id[i] < std::int64_t(setup.bed_grains) &&  // a bed grain
+        std::hypot(p.position[i].x() - x.x(), p.position[i].y() - x.y()) < column)
       tops.push_back(p.position[i].z() + p.radius[i]);
   if (tops.empty())
     throw InputError(s.path.string(), "probes", probe.name,
@@ -84,12 +86,21 @@ std::vector<std::string> contact_bodies(const Scenario& s) {
   return names;
 }
 
+// The contacts of the last pass by wall, then grain id (the records come by wall, then slot).
 std::vector<OutputContact> body_contacts(const Simulation& sim) {
+  std::vector<const ContactRecord*> by_id;
+  by_id.reserve(sim.contact_records().size());
+  for (const ContactRecord& r : sim.contact_records()) by_id.push_back(&r);
+  const std::int64_t* id = sim.grains.id.data();
+  std::stable_sort(by_id.begin(), by_id.end(),
+                   [id](const ContactRecord* a, const ContactRecord* b) {
+                     return a->wall != b->wall ? a->wall < b->wall : id[a->grain] < id[b->grain];
+                   });
   std::vector<OutputContact> out;
-  out.reserve(sim.contact_records().size());
-  for (const ContactRecord& r : sim.contact_records())
+  out.reserve(by_id.size());
+  for (const ContactRecord* r : by_id)
     out.push_back(
-        {sim.walls[r.wall].body, sim.grains.id[r.grain], r.point, r.normal, r.force, r.overlap});
+        {sim.walls[r->wall].body, id[r->grain], r->point, r->normal, r->force, r->overlap});
   return out;
 }
 

@@ -722,6 +722,8 @@ Scenario load_scenario(const std::filesystem::path& path,
     s.max_initial_overlap = t.number("max_initial_overlap", s.max_initial_overlap);
     t.require(s.max_initial_overlap >= 0, "max_initial_overlap", "must be >= 0");
     s.body_collisions = t.boolean("body_collisions", false);
+    s.resort_every = t.integer("resort_every", s.resort_every);
+    t.require(s.resort_every >= 0, "resort_every", "must be >= 0 (steps; 0 = never)");
     t.finish();
   }
 

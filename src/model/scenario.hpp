@@ -85,6 +85,9 @@ struct Scenario {
   double max_overlap_ratio = 0.1;     // a run stops when an overlap exceeds this / radius
   double max_initial_overlap = 0.01;  // initial overlaps above this / radius are refused
   bool body_collisions = false;       // Bullet's collisions between bodies (meshes and shells)
+  // steps between re-sorts of the grains into memory order (0 = never; as LAMMPS' atom_modify
+  // sort, whose default is 1000 steps too)
+  std::int64_t resort_every = 1000;
 
   std::vector<Material> materials;
   std::map<std::string, std::uint16_t> material_index;

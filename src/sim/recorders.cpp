@@ -140,14 +140,14 @@ std::vector<Recorder> make_registry() {
           "depth of the lowest point below the undisturbed bed surface",
           [](Ctx c, std::size_t k) -> Sampled { return penetration(c.sim, c.probes[k]); }),
       row("probe_position", "m", kVector, S::kGrainProbe, "centre of the grain",
-          [](Ctx c, std::size_t k) -> Sampled { return c.sim.grains.position[c.probes[k].slot]; }),
+          [](Ctx c, std::size_t k) -> Sampled { return c.sim.grains.position[c.slot(k)]; }),
       row("probe_velocity", "m/s", kVector, S::kGrainProbe, "velocity of the grain",
-          [](Ctx c, std::size_t k) -> Sampled { return c.sim.grains.velocity[c.probes[k].slot]; }),
+          [](Ctx c, std::size_t k) -> Sampled { return c.sim.grains.velocity[c.slot(k)]; }),
       row("probe_contact_force", "N", kVector, S::kGrainProbe,
           "contact force on the grain (no gravity)",
           [](Ctx c, std::size_t k) -> Sampled {
             const Particles& p = c.sim.grains;
-            const std::size_t i = c.probes[k].slot;
+            const std::size_t i = c.slot(k);
             return Vec3(p.force[i] - p.mass[i] * c.sim.settings().gravity);
           }),
   };
@@ -263,9 +263,10 @@ const char* type_text(NumberType t) {
 }  // namespace
 
 double penetration(const Simulation& sim, const PenetrationProbe& p) {
+  if (p.body >= 0) return p.surface_z - lowest_point(sim, p.body);
   const Particles& g = sim.grains;
-  const double low =
-      p.body >= 0 ? lowest_point(sim, p.body) : g.position[p.slot].z() - g.radius[p.slot];
+  const std::size_t i = sim.slot_of(p.grain);
+  const double low = g.position[i].z() - g.radius[i];
   return p.surface_z - low;
 }
 

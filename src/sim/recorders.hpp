@@ -38,9 +38,9 @@ enum class Shape { kScalar = 1, kVector = 3, kQuaternion = 4 };  // width: numbe
 // Penetration of a named grain (an impactor) or body below the undisturbed bed surface.
 struct PenetrationProbe {
   std::string name;
-  std::size_t slot = 0;  // grain slot, or
-  int body = -1;         // dynamic body
-  double surface_z = 0;  // m, mean top of the 10 highest bed grains in the column under it
+  std::int64_t grain = -1;  // grain id (its slot changes when the grains are re-sorted), or
+  int body = -1;            // dynamic body
+  double surface_z = 0;     // m, mean top of the 10 highest bed grains in the column under it
 };
 
 // m: depth of the probe's lowest point below its bed surface (negative above it).
@@ -52,6 +52,7 @@ struct RecordContext {
   const std::vector<PenetrationProbe>& probes;
   const StepDiagnostics& diag() const { return sim.diagnostics(); }
   const RigidBodies& bodies() const { return *sim.bodies(); }  // only for body and joint sources
+  std::size_t slot(std::size_t probe) const { return sim.slot_of(probes[probe].grain); }
 };
 
 // One sampled value: a scalar, a vector (x, y, z) or a quaternion (w, x, y, z).

@@ -28,7 +28,9 @@ double density_of(const Scenario& s, const GrainSpec& g) {
 std::string bed_fingerprint(const Scenario& s, const DerivedTimestep& d) {
   std::ostringstream f;
   f.precision(17);
-  f << "bed v2 k_n=" << d.k_n << " dt=" << d.dt << " skin=" << d.skin << "\n" << s.bed_inputs;
+  f << "bed v3 k_n=" << d.k_n << " dt=" << d.dt << " skin=" << d.skin
+    << " resort_every=" << s.resort_every << "\n"
+    << s.bed_inputs;
   return f.str();
 }
 
@@ -40,6 +42,7 @@ SimulationSettings settings_for(const Scenario& s, const DerivedTimestep& d, int
   st.threads = threads;
   st.models = s.contact.models;
   st.max_overlap_ratio = s.max_overlap_ratio;
+  st.resort_every = s.resort_every;
   return st;
 }
 
@@ -219,6 +222,7 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
       place_grains(radii, s.bed.region, s.bed.gap, s.materials[s.bed.material].density,
                    s.bed.material, static_cast<std::int64_t>(bed.size()), rng, bed, s.path.string(),
                    "grains.bed.region");
+      sort_spatially(bed, d.skin);  // placed in lattice order: settle in memory order
       SimulationSettings st = settings_for(s, d, threads);
       if (s.bed.settle_gravity) st.gravity = *s.bed.settle_gravity;
       ContactSettings soft = contact_for(s, d);
@@ -276,8 +280,6 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
             "energy per grain, above the target %g J: it is not fully at rest\n",
             s.bed.settle_time_max, ke, threshold);
       start = settle.checkpoint(fingerprint);
-      // grains fall and mix while settling: put them back in spatial order for the run
-      sort_spatially(start.particles, start.skin, start.row_start, start.partner, start.history);
       start.reference_position = start.particles.position;
       start.walls.clear();  // their slots are stale; the run rebuilds the wall lists
       grains = start.particles;
@@ -303,26 +305,31 @@ Setup build_setup(const Scenario& s, int threads, const SettleProgress& progress
   out.bed_grains = grains.size();
 
   for (const GrainSpec& g : s.grains) {
-    out.named_grain.push_back(grains.size());
+    out.named_grain.push_back(std::int64_t(grains.size()));
     grains.add(static_cast<std::int64_t>(grains.size()), g.position, g.velocity, g.spin, g.radius,
                density_of(s, g), g.material);
   }
   check_initial_overlaps(s.path.string(), s.max_initial_overlap, grains, s.walls, unchecked);
+  // every grain in the memory order of the neighbour list (bed, file and listed grains alike;
+  // grains mix while settling), the bed's springs with them
+  if (have_start) {
+    const std::uint32_t end = start.row_start.empty() ? 0 : start.row_start.back();
+    start.row_start.resize(grains.size() + 1, end);
+  }
+  sort_spatially(grains, d.skin, start.row_start, start.partner, start.history);
 
   out.sim = std::make_unique<Simulation>(grains, s.walls, s.materials, contact_for(s, d),
                                          s.pair_overrides, settings_for(s, d, threads));
   if (!s.bodies.empty())
     out.sim->attach_bodies(std::make_unique<RigidBodies>(s.bodies, s.joints, body_collisions(s)));
   if (have_start) {
-    // keep the bed's grain-grain springs: extend its rows with empty rows for added grains
+    // keep the bed's grain-grain springs (its rows, extended and sorted with the grains above)
     CheckpointState carry = start;
     carry.particles = grains;
     carry.time = 0;
     carry.step = 0;
     carry.last_rebuild_time = 0;
     carry.walls.clear();
-    const std::uint32_t end = carry.row_start.empty() ? 0 : carry.row_start.back();
-    carry.row_start.resize(grains.size() + 1, end);
     carry.reference_position = grains.position;
     out.sim->restore(carry);
     out.sim->initialize();

@@ -20,8 +20,9 @@ using SettleProgress =
 struct Setup {
   DerivedTimestep timestep;
   std::unique_ptr<Simulation> sim;
-  std::vector<std::size_t> named_grain;  // slot of each [[grains.list]] entry, in order
-  // bed grains (checkpoint, settled bed, grains.file) occupy slots [0, bed_grains)
+  std::vector<std::int64_t> named_grain;  // id of each [[grains.list]] entry, in order
+  // bed grains (checkpoint, settled bed, grains.file) have the ids [0, bed_grains); slots are
+  // in memory order (Simulation::slot_of finds a grain)
   std::size_t bed_grains = 0;
   bool bed_from_cache = false;
 };

@@ -54,6 +54,7 @@ Simulation::Simulation(Particles g, std::vector<Wall> w, std::vector<Material> m
   group_of_wall_.assign(walls.size(), -1);
   for (std::size_t g = 0; g < groups_.size(); ++g)
     for (std::uint32_t w : groups_[g].walls) group_of_wall_[w] = int(g);
+  index_ids();
 }
 
 void Simulation::rebuild_wall_and_group_lists() {
@@ -123,7 +124,10 @@ void Simulation::step() {
   time_ += dt;
   ++step_index_;
   stage(Stage::kWalls, [&] { move_walls(); });
-  stage(Stage::kLists, [&] { update_lists(motion.max_displacement); });
+  stage(Stage::kLists, [&] {
+    update_lists(motion.max_displacement);
+    if (settings_.resort_every > 0 && step_index_ % settings_.resort_every == 0) resort();
+  });
   ctx_.pair_gap_reach = motion.max_speed * dt;  // two grains close at most at twice the speed
   stage(Stage::kPairs, [&] { pair_contacts(); });
   stage(Stage::kWallContacts, [&] { wall_contacts(false); });
@@ -589,7 +593,8 @@ void Simulation::restore(const CheckpointState& s) {
   if (s.particles.size() != grains.size())
     throw InputError("checkpoint has " + std::to_string(s.particles.size()) +
                      " grains, the scenario " + std::to_string(grains.size()));
-  grains = s.particles;
+  grains = s.particles;  // in the checkpoint's slot order
+  index_ids();
   time_ = s.time;
   step_index_ = s.step;
   last_rebuild_time_ = s.last_rebuild_time;

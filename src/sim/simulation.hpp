@@ -30,6 +30,10 @@ struct SimulationSettings {
   ContactModelChoice models;
   double max_overlap_ratio = 0.1;   // overlap / radius that counts as a blow-up
   bool rebuild_every_step = false;  // rebuild every list every step (to check the skin criterion)
+  // Re-sort the grains into the neighbour list's memory order every this many steps (0: never;
+  // scenarios default to 1000, simulation.resort_every). Off here, so that a test building a
+  // Simulation by hand may keep indexing its grains by slot.
+  std::int64_t resort_every = 0;
 };
 
 // Per-step quantities computed in the force pass at no extra cost.
@@ -60,6 +64,18 @@ class Simulation {
 
   // One leapfrog kick-drift-kick step. Throws InstabilityError on NaN or runaway overlap.
   void step();
+
+  // Puts the grains back in the neighbour list's memory order (NeighbourList::spatial_order of
+  // the positions at its last rebuild, so each slab's rows are one stretch of memory): every
+  // grain array is permuted, and the neighbour list, the wall, mesh and group candidate lists
+  // and the contact records follow with their history. The set of pairs and the rebuild
+  // schedule stay; only the order of the force sums changes. step() calls it at every
+  // settings().resort_every-th step; returns false if the grains were in order already.
+  bool resort();
+  std::int64_t resorts() const { return resorts_; }
+  // The slot that holds grain `id` now (std::out_of_range if none does): a binary search of the
+  // slots in ascending id order, which every re-sort renames.
+  std::size_t slot_of(std::int64_t id) const;
 
   double kinetic_energy() const;  // J, translational + rotational, grains and bodies
   // Bytes held by each part of the state (capacity, not size), for the benchmark's breakdown.
@@ -111,6 +127,7 @@ class Simulation {
   bool restore_bodies_and_meshes(const CheckpointState& state);
   bool restore_groups(const CheckpointState& state);
   void rebuild_wall_and_group_lists();
+  void index_ids();  // id_order_ from the grains' ids
 
   SimulationSettings settings_;
   std::vector<Material> materials_;
@@ -132,6 +149,8 @@ class Simulation {
   double time_ = 0;
   double last_rebuild_time_ = 0;
   std::int64_t step_index_ = 0;
+  std::int64_t resorts_ = 0;
+  std::vector<std::uint32_t> id_order_;  // (n) slots by ascending id
   StepDiagnostics diag_;
   Profile profile_;
   std::vector<Vec3> wall_scratch_;

@@ -129,4 +129,68 @@ void rebuild_mesh_lists(const Particles& p, const std::vector<Wall>& walls, doub
   }
 }
 
+namespace {
+
+// The entries of a list under new slots: their grains renamed, and the order that sorts them.
+std::vector<std::uint32_t> renamed_order(const std::vector<std::uint32_t>& slot,
+                                         std::vector<std::uint32_t>& grain) {
+  for (std::uint32_t& g : grain) g = slot[g];
+  std::vector<std::uint32_t> order(grain.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = std::uint32_t(k);
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return grain[a] < grain[b]; });
+  return order;
+}
+
+template <class T>
+void gather(const std::vector<std::uint32_t>& order, std::vector<T>& a) {
+  std::vector<T> out;
+  out.reserve(a.size());
+  for (std::uint32_t k : order) out.push_back(a[k]);
+  a.swap(out);
+}
+
+// A CSR (start, items) with its rows gathered in `order`.
+template <class T>
+void gather_rows(const std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& start,
+                 std::vector<T>& items) {
+  std::vector<std::uint32_t> s{0};
+  std::vector<T> out;
+  out.reserve(items.size());
+  for (std::uint32_t k : order) {
+    out.insert(out.end(), items.begin() + start[k], items.begin() + start[k + 1]);
+    s.push_back(std::uint32_t(out.size()));
+  }
+  start.swap(s);
+  items.swap(out);
+}
+
+}  // namespace
+
+void permute_candidate_lists(const std::vector<std::uint32_t>& slot,
+                             std::vector<WallContactList>& walls,
+                             std::vector<MeshContactList>& meshes,
+                             std::vector<GroupContactList>& groups) {
+  for (WallContactList& l : walls) {
+    if (l.grain.empty()) continue;
+    const std::vector<std::uint32_t> order = renamed_order(slot, l.grain);
+    gather(order, l.grain);
+    gather(order, l.history);
+  }
+  for (MeshContactList& l : meshes) {
+    if (l.grain.empty()) continue;  // (an empty list may have no CSR start either)
+    const std::vector<std::uint32_t> order = renamed_order(slot, l.grain);
+    gather(order, l.grain);
+    gather_rows(order, l.cand_start, l.cand);
+    gather(order, l.slots);
+  }
+  for (GroupContactList& l : groups) {
+    if (l.grain.empty()) continue;  // (an empty list may have no CSR start either)
+    const std::vector<std::uint32_t> order = renamed_order(slot, l.grain);
+    gather(order, l.grain);
+    gather_rows(order, l.member_start, l.member);
+    gather(order, l.slots);
+  }
+}
+
 }  // namespace regolith

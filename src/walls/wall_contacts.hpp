@@ -34,4 +34,12 @@ void rebuild_group_lists(const std::vector<WallGroup>& groups,
                          std::vector<WallContactList>& wall_lists,
                          std::vector<GroupContactList>& lists);
 
+// The candidate lists follow the grains through a permutation: old slot s is now slot[s]. Each
+// list's entries keep their history and candidates (triangles, members) and are put back in
+// ascending order of the new slots, as a rebuild leaves them.
+void permute_candidate_lists(const std::vector<std::uint32_t>& slot,
+                             std::vector<WallContactList>& walls,
+                             std::vector<MeshContactList>& meshes,
+                             std::vector<GroupContactList>& groups);
+
 }  // namespace regolith

@@ -1,10 +1,11 @@
 // Grain files (grains.file, regolith export-bed): a CSV table and a LAMMPS data file of
 // atom_style sphere are read to the numbers they hold, bad files are refused naming the file,
-// line and column, the grains take their slots after the bed and are checked for initial
-// overlaps, and what write_grain_file writes reads back bit-identical.
+// line and column, the grains take their ids after the bed, are checked for initial overlaps
+// and start in memory order, and what write_grain_file writes reads back bit-identical.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -361,9 +362,8 @@ TEST_F(GrainFileTest, FileGrainsComeAfterTheBedAndAreCheckedForOverlaps) {
     ASSERT_EQ(setup.sim->grains.size(), 3u);
     EXPECT_EQ(setup.bed_grains, 2u);  // file grains count as bed grains (probe surfaces)
     ASSERT_EQ(setup.named_grain.size(), 1u);
-    EXPECT_EQ(setup.named_grain[0], 2u);
-    EXPECT_EQ(setup.sim->grains.position[1], Vec3(0.003, 0, 0.0011));
-    EXPECT_EQ(setup.sim->grains.id[1], 1);
+    EXPECT_EQ(setup.named_grain[0], 2);  // ids follow the sources; slots are in memory order
+    EXPECT_EQ(setup.sim->grains.position[setup.sim->slot_of(1)], Vec3(0.003, 0, 0.0011));
   }
   // two file grains 1.5 mm apart (radii 1 mm), and a file grain through the floor
   for (const char* text :
@@ -382,6 +382,40 @@ TEST_F(GrainFileTest, FileGrainsComeAfterTheBedAndAreCheckedForOverlaps) {
           << m;
     }
   }
+}
+
+// Grains from a file start in the neighbour list's memory order whatever the file's order: a
+// 12 x 12 x 3 lattice listed in random order ends up with each slab's rows one stretch of
+// slots, every grain keeping its id (its line in the file) and its position.
+TEST_F(GrainFileTest, FileGrainsStartInMemoryOrder) {
+  std::vector<Vec3> x;
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 12; ++j)
+      for (int i = 0; i < 12; ++i) x.emplace_back(0.0021 * i, 0.0021 * j, 0.0011 + 0.0021 * k);
+  std::mt19937_64 rng(3);
+  std::shuffle(x.begin(), x.end(), rng);
+  std::string csv = "x,y,z,radius,density\n";
+  for (const Vec3& p : x)
+    csv += std::to_string(p.x()) + "," + std::to_string(p.y()) + "," + std::to_string(p.z()) +
+           ",1e-3,2500\n";
+  write("shuffled.csv", csv);
+  const Scenario s =
+      load_scenario(scenario("file = \"shuffled.csv\"\nfile_material = \"glass\"\n"), {});
+  const regolith::Setup setup = build_setup(s, 1, {});
+  const Simulation& sim = *setup.sim;
+  ASSERT_EQ(sim.grains.size(), x.size());
+  std::size_t moved = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const std::int64_t id = sim.grains.id[k];
+    ASSERT_TRUE(id >= 0 && id < std::int64_t(x.size()));
+    EXPECT_LT((sim.grains.position[k] - x[std::size_t(id)]).norm(), 1e-9);  // 6 decimals
+    moved += id != std::int64_t(k);
+  }
+  EXPECT_GT(moved, x.size() / 2);
+  const NeighbourList& nl = sim.neighbours();
+  ASSERT_GT(nl.slab_count(), 3u);
+  ASSERT_EQ(nl.slab_rows.size(), x.size());
+  for (std::size_t q = 0; q < x.size(); ++q) ASSERT_EQ(nl.slab_rows[q], q);
 }
 
 // Grains with awkward doubles everywhere: what is written reads back to the same bits, and a

@@ -165,7 +165,7 @@ material = "glass"
   EXPECT_EQ(value("body_velocity/spacecraft", 2), rb.velocity(0).z());
   EXPECT_EQ(value("body_orientation/head", 0), Eigen::Quaterniond(rb.rotation(1)).w());
   EXPECT_EQ(value("joint_extension/arm"), rb.extension(0));
-  const std::size_t i = setup.named_grain[0];
+  const std::size_t i = sim.slot_of(setup.named_grain[0]);
   EXPECT_EQ(value("probe_position/ball", 2), sim.grains.position[i].z());
   EXPECT_EQ(value("probe_velocity/ball", 2), sim.grains.velocity[i].z());
   EXPECT_EQ(value("penetration_depth/ball"), penetration(sim, ball));

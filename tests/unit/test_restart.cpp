@@ -7,9 +7,11 @@
 #include <cstring>
 #include <filesystem>
 #include <random>
+#include <set>
 
 #include "../support/harness.hpp"
 #include "io/checkpoint.hpp"
+#include "sim/recorders.hpp"
 #include "walls/mesh_contact.hpp"
 
 namespace regolith {
@@ -18,8 +20,9 @@ namespace {
 // With `body`: a meshed 8 mm cube on a Bullet body falls into the grains, held by a prismatic
 // joint to the world along z with a weak spring (its state must come back from the checkpoint).
 // With `intruder`: a grain 4.3x the median radius (kept out of the grid: it owns all its pairs).
+// With `resort_every` > 0, the grains are re-sorted into memory order every so many steps.
 std::unique_ptr<Simulation> make(int threads, bool body = false, bool intruder = false,
-                                 bool rebuild_every_step = false) {
+                                 bool rebuild_every_step = false, std::int64_t resort_every = 0) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Particles p;
@@ -81,6 +84,7 @@ std::unique_ptr<Simulation> make(int threads, bool body = false, bool intruder =
                                             SimulationSettings st = testing::settings(
                                                 2e-5, Vec3(0, 0, -9.81), 3e-4, threads);
                                             st.rebuild_every_step = rebuild_every_step;
+                                            st.resort_every = resort_every;
                                             return st;
                                           }());
   if (body) sim->attach_bodies(std::make_unique<RigidBodies>(std::vector<BodySpec>{cube}, joints));
@@ -163,6 +167,36 @@ TEST_P(Restart, SameRunTwiceIsBitIdentical) {
   expect_bit_identical(a->grains, b->grains);
 }
 
+// A checkpoint between re-sorts holds the grains in the slot order of the last one (and the
+// lists in it); the resumed run re-sorts where the uninterrupted one does and matches it bit for
+// bit, slot for slot, with a meshed body on a joint and an intruder.
+TEST_P(Restart, BitIdenticalAcrossResorts) {
+  const int threads = GetParam();
+  const int n = 1500, every = 200;  // the checkpoint falls between two re-sorts
+  auto straight = make(threads, true, true, false, every);
+  for (int s = 0; s < 2 * n; ++s) straight->step();
+
+  auto first = make(threads, true, true, false, every);
+  for (int s = 0; s < n; ++s) first->step();
+  ASSERT_GT(first->resorts(), 2) << "re-sorted before the checkpoint";
+  const std::int64_t before = first->resorts();
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("regolith_restart_resort_test_" + std::to_string(threads) + ".h5");
+  write_checkpoint(path, first->checkpoint("test"));
+  first.reset();
+
+  auto resumed = make(threads, true, true, false, every);
+  resumed->restore(read_checkpoint(path));
+  for (int s = 0; s < n; ++s) resumed->step();
+  ASSERT_GT(straight->resorts(), before + 2) << "and after it";
+  EXPECT_EQ(straight->grains.id, resumed->grains.id);
+  expect_bit_identical(straight->grains, resumed->grains);
+  const BodyState a = straight->bodies()->state(0), b = resumed->bodies()->state(0);
+  EXPECT_EQ(std::memcmp(a.com.data(), b.com.data(), sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.spin.data(), b.spin.data(), sizeof(Vec3)), 0);
+  std::filesystem::remove(path);
+}
+
 INSTANTIATE_TEST_SUITE_P(Threads, Restart, ::testing::Values(1, 2));
 
 // Grains falling into a shaken container, a meshed cube on a joint and a large intruder: the
@@ -186,6 +220,28 @@ TEST(Determinism, BitIdenticalForAnyThreadCount) {
   }
   // the intruder did reach the grains
   EXPECT_LT(runs[0]->grains.position[400].z(), 0.03);
+}
+
+// The same with the grains re-sorted every 100 steps: the permutation depends on the positions
+// alone, so every thread count sorts alike and stays bit-identical, slot for slot.
+TEST(Determinism, BitIdenticalForAnyThreadCountAcrossResorts) {
+  const int n = 2000;
+  std::vector<std::unique_ptr<Simulation>> runs;
+  for (const int threads : {1, 2, 4}) {
+    runs.push_back(make(threads, true, true, false, 100));
+    for (int s = 0; s < n; ++s) runs.back()->step();
+  }
+  ASSERT_GT(runs[0]->resorts(), 10);
+  ASSERT_GT(runs[0]->neighbours().slab_count(), 3u) << "more slabs than colours";
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    SCOPED_TRACE(k);
+    EXPECT_EQ(runs[0]->resorts(), runs[k]->resorts());
+    EXPECT_EQ(runs[0]->grains.id, runs[k]->grains.id);
+    expect_bit_identical(runs[0]->grains, runs[k]->grains);
+    const BodyState a = runs[0]->bodies()->state(0), b = runs[k]->bodies()->state(0);
+    EXPECT_EQ(std::memcmp(a.com.data(), b.com.data(), sizeof(Vec3)), 0);
+    EXPECT_EQ(std::memcmp(a.spin.data(), b.spin.data(), sizeof(Vec3)), 0);
+  }
 }
 
 }  // namespace
@@ -217,6 +273,71 @@ TEST(Lists, LazyRebuildGivesTheTrajectoryOfRebuildingEveryStep) {
   EXPECT_LT(worst, 1e-9);
   EXPECT_LT((lazy->bodies()->com(0) - eager->bodies()->com(0)).norm(), 1e-9);
   EXPECT_LT(lazy->grains.position[400].z(), 0.0305) << "the intruder reached the grains";
+}
+
+}  // namespace
+}  // namespace regolith
+
+namespace regolith {
+namespace {
+
+// Re-sorting changes the slots and the order of each grain's force sums, nothing else: a run
+// re-sorted every 3 steps (in effect after each of the list's rebuilds: in between the order is
+// kept) follows the trajectory of one never re-sorted, grain by grain (by id), to round-off. It
+// is not bit-identical: once a grain has several contacts their sum is taken in another order.
+// Round-off then grows as the piling, shaken grains amplify it. Measured (max over grains and
+// steps so far): 0 to step 1000 (grains falling, one contact at a time), 1.3e-16 m at 1250,
+// 2.3e-15 at 1500, 5.9e-13 at 1750 (2.3e-10 at 2000, as the intruder strikes), hence 1e-10 at
+// 1750 steps. A spring carried with the wrong sign when a pair's owner
+// changes (as sort_spatially did before) moves grains by 3e-6 m by step 750 and 7e-4 m by 1750.
+TEST(Resort, TrajectoryPerIdIsThatOfARunNeverResorted) {
+  auto sorted = make(1, true, true, false, 3), plain = make(1, true, true, false, 0);
+  double worst = 0;
+  std::size_t moved = 0;
+  for (int s = 1; s <= 1750; ++s) {
+    sorted->step();
+    plain->step();
+    for (std::size_t i = 0; i < plain->grains.size(); ++i) {
+      const std::size_t k = sorted->slot_of(plain->grains.id[i]);
+      worst = std::max(worst, (sorted->grains.position[k] - plain->grains.position[i]).norm());
+    }
+    if (s % 250 == 0) std::printf("step %d: max position difference %.3e m\n", s, worst);
+  }
+  for (std::size_t i = 0; i < plain->grains.size(); ++i)
+    moved += sorted->grains.id[i] != std::int64_t(i);
+  std::printf("%lld re-sorts, %zu of %zu grains in another slot\n",
+              static_cast<long long>(sorted->resorts()), moved, plain->grains.size());
+  ASSERT_GT(sorted->resorts(), 100);
+  ASSERT_GT(moved, plain->grains.size() / 4) << "the re-sorts did move grains";
+  EXPECT_LT(worst, 1e-10);
+  EXPECT_LT((sorted->bodies()->com(0) - plain->bodies()->com(0)).norm(), 1e-10);
+}
+
+// A grain probe names its grain by id: across re-sorts it reads the grain it was given (the
+// intruder, id 400), wherever its slot, as the run never re-sorted reads it in slot 400.
+TEST(Resort, ProbeFollowsItsGrain) {
+  auto sorted = make(1, false, true, false, 3), plain = make(1, false, true, false, 0);
+  const TimeSeries series(*sorted, {PenetrationProbe{"intruder", 400, -1, 0.03}});
+  std::size_t at = 0;  // the first number of probe_position/intruder in a row
+  for (const TimeSeriesColumn& c : series.columns()) {
+    if (c.name == "probe_position/intruder") break;
+    at += std::size_t(c.width);
+  }
+  std::set<std::size_t> slots;
+  double worst = 0;
+  for (int s = 0; s < 600; ++s) {
+    sorted->step();
+    plain->step();
+    const std::vector<double> row = series.row();
+    const Vec3 probe(row[at], row[at + 1], row[at + 2]);
+    const std::size_t k = sorted->slot_of(400);
+    slots.insert(k);
+    ASSERT_EQ(sorted->grains.id[k], 400);
+    ASSERT_EQ(probe, sorted->grains.position[k]);
+    worst = std::max(worst, (probe - plain->grains.position[400]).norm());
+  }
+  EXPECT_GT(slots.size(), 1u) << "the intruder changed slots";
+  EXPECT_LT(worst, 1e-12);  // the same grain, to round-off (previous test)
 }
 
 }  // namespace
