@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 
 #include "../support/harness.hpp"
@@ -327,8 +328,8 @@ TEST(WallGroups, ScenarioGroupKey) {
 // A column of grains in a shaken, tall, open box of five rectangles (one group) with a free box
 // of six rectangles (a body) dropped onto it: most grains are candidates of the group (its list
 // spans several chunks of 256), contacts at faces, edges and corners, slots carried through
-// rebuilds.
-std::unique_ptr<Simulation> make(int threads) {
+// rebuilds. With `resort_every` > 0 the grains are re-sorted into memory order that often.
+std::unique_ptr<Simulation> make(int threads, std::int64_t resort_every = 0) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Particles p;
@@ -369,8 +370,11 @@ std::unique_ptr<Simulation> make(int threads) {
   auto sim = std::make_unique<Simulation>(
       p, walls, std::vector<Material>{m},
       testing::contact(2e3, TangentialModel::kLinearHistory, RollingModel::kSds),
-      std::vector<MaterialPairOverride>{},
-      testing::settings(2e-5, Vec3(0, 0, -9.81), 3e-4, threads));
+      std::vector<MaterialPairOverride>{}, [&] {
+        SimulationSettings st = testing::settings(2e-5, Vec3(0, 0, -9.81), 3e-4, threads);
+        st.resort_every = resort_every;
+        return st;
+      }());
   sim->attach_bodies(
       std::make_unique<RigidBodies>(std::vector<BodySpec>{b}, std::vector<JointSpec>{}));
   sim->initialize();
@@ -454,6 +458,57 @@ TEST(WallGroups, ContactRecordsNameTheirWall) {
     }
   }
   EXPECT_GT(most, 3u);
+}
+
+// Re-sorting carries the group lists (grains, their members, their slots) through the
+// permutation: a run re-sorted every 3 steps follows the run never re-sorted grain by grain (by
+// id) to round-off, the body too, and its contact records stay in wall, then grain order and
+// name the same grains with the same forces. Not to the bit: after a re-sort the force sums of a
+// grain with several contacts are taken in another order, and the shaken column amplifies that.
+// Measured, max so far: positions 0 m to step 750, 3.1e-16 m at 1000, 1.7e-14 m at 1250 (4.6e-13
+// at 1500); record forces (~0.03 N each) 1.1e-13 N at 1000, 1.8e-12 N at 1250. Hence 1250 steps
+// and 1e-12 m, 1e-10 N. A slot carried to the wrong grain would be off by the order of its
+// overlap, ~1e-5 m, and of a contact force, ~1e-2 N.
+TEST(WallGroups, ResortKeepsTheTrajectoryAndTheRecords) {
+  auto sorted = make(1, 3), plain = make(1, 0);
+  sorted->set_contact_recording(true);
+  plain->set_contact_recording(true);
+  double worst = 0, worst_force = 0;
+  std::size_t records = 0;
+  for (int s = 1; s <= 1250; ++s) {
+    sorted->step();
+    plain->step();
+    for (std::size_t i = 0; i < plain->grains.size(); ++i) {
+      const std::size_t k = sorted->slot_of(plain->grains.id[i]);
+      worst = std::max(worst, (sorted->grains.position[k] - plain->grains.position[i]).norm());
+    }
+    // the same contacts, by wall and grain id
+    std::map<std::pair<std::uint32_t, std::int64_t>, Vec3> by_id;
+    for (const ContactRecord& r : plain->contact_records())
+      by_id.try_emplace({r.wall, plain->grains.id[r.grain]}, Vec3::Zero()).first->second += r.force;
+    const std::vector<ContactRecord>& r = sorted->contact_records();
+    for (std::size_t q = 0; q < r.size(); ++q) {
+      if (q > 0)
+        ASSERT_TRUE(r[q - 1].wall < r[q].wall ||
+                    (r[q - 1].wall == r[q].wall && r[q - 1].grain <= r[q].grain));
+      const auto it = by_id.find({r[q].wall, sorted->grains.id[r[q].grain]});
+      ASSERT_NE(it, by_id.end()) << "a contact of the re-sorted run only";
+      it->second -= r[q].force;
+    }
+    for (const auto& [key, f] : by_id) worst_force = std::max(worst_force, f.norm());
+    records += r.size();
+    if (s % 250 == 0)
+      std::printf(
+          "step %d: max position difference %.3e m, force difference %.3e N (%zu records)\n", s,
+          worst, worst_force, records);
+  }
+  std::printf("%lld re-sorts, %zu contact records, max force difference %.3e N\n",
+              static_cast<long long>(sorted->resorts()), records, worst_force);
+  ASSERT_GT(sorted->resorts(), 20);
+  ASSERT_GT(records, 1000u) << "the body touched grains";
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT(worst_force, 1e-10);
+  EXPECT_LT((sorted->bodies()->com(0) - plain->bodies()->com(0)).norm(), 1e-12);
 }
 
 }  // namespace
