@@ -4,6 +4,7 @@
 // of the scenario starts from, after the normal set-up (the bed settled or loaded from its saved
 // file, file, checkpoint and listed grains); with it, that checkpoint's grains (a run's
 // NAME_checkpoint.h5, i.e. its last state, or a saved bed), named by the scenario's materials.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -49,6 +50,13 @@ int command_export_bed(const ExportOptions& o) {
     grains = setup.sim->grains;
     from = "the start of " + s.path.string();
   }
+  // in ascending id order, as the run file (slots are the run's memory order): a file read back
+  // numbers its grains by line, so they get their ids back
+  std::vector<std::uint32_t> by_id(grains.size());
+  for (std::size_t k = 0; k < by_id.size(); ++k) by_id[k] = std::uint32_t(k);
+  std::stable_sort(by_id.begin(), by_id.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return grains.id[a] < grains.id[b]; });
+  grains.permute(by_id);
   const fs::path out = fs::absolute(o.out);
   fs::create_directories(out.parent_path());
   write_grain_file(o.out, grains, names);
