@@ -27,7 +27,9 @@ double density_of(const Scenario& s, const GrainSpec& g) {
 std::string bed_fingerprint(const Scenario& s, const DerivedTimestep& d) {
   std::ostringstream f;
   f.precision(17);
-  f << "bed v2 k_n=" << d.k_n << " dt=" << d.dt << " skin=" << d.skin << "\n" << s.bed_inputs;
+  f << "bed v3 k_n=" << d.k_n << " dt=" << d.dt << " skin=" << d.skin
+    << " resort_every=" << s.resort_every << "\n"
+    << s.bed_inputs;
   return f.str();
 }
 
@@ -39,6 +41,7 @@ SimulationSettings settings_for(const Scenario& s, const DerivedTimestep& d, int
   st.threads = threads;
   st.models = s.contact.models;
   st.max_overlap_ratio = s.max_overlap_ratio;
+  st.resort_every = s.resort_every;
   return st;
 }
 
@@ -217,6 +220,7 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
       place_grains(radii, s.bed.region, s.bed.gap, s.materials[s.bed.material].density,
                    s.bed.material, static_cast<std::int64_t>(bed.size()), rng, bed, s.path.string(),
                    "grains.bed.region");
+      sort_spatially(bed, d.skin);  // placed in lattice order: settle in memory order
       SimulationSettings st = settings_for(s, d, threads);
       if (s.bed.settle_gravity) st.gravity = *s.bed.settle_gravity;
       ContactSettings soft = contact_for(s, d);
@@ -274,11 +278,6 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
             "energy per grain, above the target %g J: it is not fully at rest\n",
             s.bed.settle_time_max, ke, threshold);
       start = settle.checkpoint(fingerprint);
-      // grains fall and mix while settling: put them back in spatial order for the run
-      std::vector<ContactHistory> history = start.pairs.history.all();
-      sort_spatially(start.particles, start.skin, start.pairs.row_start, start.pairs.partner,
-                     history);
-      start.pairs.history.assign(history);
       start.pairs.reference_position = start.particles.position;
       start.walls.clear();  // their slots are stale; the run rebuilds the wall lists
       start.meshes.clear();
@@ -308,11 +307,22 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
   out.bed_grains = grains.size();
 
   for (const GrainSpec& g : s.grains) {
-    out.named_grain.push_back(grains.size());
+    out.named_grain.push_back(std::int64_t(grains.size()));
     grains.add(static_cast<std::int64_t>(grains.size()), g.position, g.velocity, g.spin, g.radius,
                density_of(s, g), g.material);
   }
   check_initial_overlaps(s.path.string(), s.max_initial_overlap, grains, s.walls, unchecked);
+  // every grain in the memory order of the neighbour list (bed, file and listed grains alike;
+  // grains mix while settling), the bed's springs with them
+  if (have_start) {
+    const std::uint32_t end = start.pairs.row_start.empty() ? 0 : start.pairs.row_start.back();
+    start.pairs.row_start.resize(grains.size() + 1, end);
+  }
+  {
+    std::vector<ContactHistory> history = start.pairs.history.all();
+    sort_spatially(grains, d.skin, start.pairs.row_start, start.pairs.partner, history);
+    start.pairs.history.assign(history);
+  }
 
   // the grains move into the simulation (a bed's start keeps its own copy for the springs)
   if (have_start) start.particles = grains;
@@ -321,14 +331,12 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
   if (!s.bodies.empty())
     out.sim->attach_bodies(std::make_unique<RigidBodies>(s.bodies, s.joints, body_collisions(s)));
   if (have_start) {
-    // keep the bed's grain-grain springs: extend its rows with empty rows for added grains
+    // keep the bed's grain-grain springs (its rows, extended and sorted with the grains above)
     CheckpointState carry = std::move(start);
     carry.time = 0;
     carry.step = 0;
     carry.last_rebuild_time = 0;
     carry.walls.clear();
-    const std::uint32_t end = carry.pairs.row_start.empty() ? 0 : carry.pairs.row_start.back();
-    carry.pairs.row_start.resize(carry.particles.size() + 1, end);
     carry.pairs.reference_position = carry.particles.position;
     // a bed settled (or cached) under other sub-models keeps the springs this run's use
     carry.pairs.history.relayout(out.sim->history_layout());
