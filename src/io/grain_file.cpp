@@ -291,7 +291,18 @@ GrainFile read_lammps(const fs::path& path, std::istream& in) {
   GrainFile out;
   out.format = GrainFile::Format::kLammpsData;
   // the whole file in one buffer and a view of each line (a std::string a line took ~50% more)
-  const std::string buffer{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  // (read in one piece of the file's size: growing a string as it reads doubles its peak)
+  std::string buffer;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > 0) {
+    buffer.resize(std::size_t(size));
+    in.read(buffer.data(), size);
+    buffer.resize(std::size_t(in.gcount()));
+  } else {
+    buffer.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   std::vector<std::string_view> lines;
   for (std::size_t b = 0; b < buffer.size();) {
     const std::size_t e = std::min(buffer.find('\n', b), buffer.size());
@@ -367,6 +378,7 @@ GrainFile read_lammps(const fs::path& path, std::istream& in) {
         fail(path, at + "the Atoms section is of atom_style '" + style +
                        "'; regolith reads atom_style sphere (id type diameter density x y z)");
       check_count("Atoms");
+      out.grains.reserve(rows.size());  // (no regrowth: old and new arrays at once)
       static const char* names[] = {"atom-ID", "atom-type", "diameter", "density", "x",
                                     "y",       "z",         "nx",       "ny",      "nz"};
       for (std::size_t r : rows) {
