@@ -204,8 +204,13 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
     const std::string fingerprint = bed_fingerprint(s, d);
     bool cached = false;
     if (!s.bed.save.empty() && std::filesystem::exists(s.bed.save)) {
-      CheckpointState c = read_checkpoint(s.bed.save);
-      if (c.scenario_toml == fingerprint && !have_start) {
+      CheckpointState c;
+      try {
+        c = read_checkpoint(s.bed.save);
+      } catch (const InputError& e) {  // a cache of an older format or a damaged one: settle anew
+        std::fprintf(stderr, "note: the saved bed is not used (%s); settling it again\n", e.what());
+      }
+      if (!c.scenario_toml.empty() && c.scenario_toml == fingerprint && !have_start) {
         start = std::move(c);
         grains = start.particles;
         have_start = true;
