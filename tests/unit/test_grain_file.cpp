@@ -370,8 +370,7 @@ TEST_F(GrainFileTest, FileGrainsComeAfterTheBedAndAreCheckedForOverlaps) {
        {"x,y,z,radius,density\n0.0,0,0.0011,1e-3,2500\n0.0015,0,0.0011,1e-3,2500\n",
         "x,y,z,radius,density\n0.0,0,0.0005,1e-3,2500\n"}) {
     write("bad.csv", text);
-    Scenario s =
-        load_scenario(scenario("file = \"bad.csv\"\nfile_material = \"glass\"\n"), {});
+    Scenario s = load_scenario(scenario("file = \"bad.csv\"\nfile_material = \"glass\"\n"), {});
     try {
       build_setup(s, 1, {});
       ADD_FAILURE() << "overlapping file grains were accepted: " << text;
@@ -399,8 +398,7 @@ TEST_F(GrainFileTest, FileGrainsStartInMemoryOrder) {
     csv += std::to_string(p.x()) + "," + std::to_string(p.y()) + "," + std::to_string(p.z()) +
            ",1e-3,2500\n";
   write("shuffled.csv", csv);
-  Scenario s =
-      load_scenario(scenario("file = \"shuffled.csv\"\nfile_material = \"glass\"\n"), {});
+  Scenario s = load_scenario(scenario("file = \"shuffled.csv\"\nfile_material = \"glass\"\n"), {});
   const regolith::Setup setup = build_setup(s, 1, {});
   const Simulation& sim = *setup.sim;
   ASSERT_EQ(sim.grains.size(), x.size());

@@ -375,7 +375,8 @@ TEST(Resort, TrajectoryPerIdIsThatOfARunNeverResorted) {
 // A grain probe names its grain by id: across re-sorts it reads the grain it was given (the
 // intruder, id 400), wherever its slot, as the run never re-sorted reads it in slot 400.
 TEST(Resort, ProbeFollowsItsGrain) {
-  auto sorted = make(1, false, true, false, false, 3), plain = make(1, false, true, false, false, 0);
+  auto sorted = make(1, false, true, false, false, 3),
+       plain = make(1, false, true, false, false, 0);
   const TimeSeries series(*sorted, {PenetrationProbe{"intruder", 400, -1, 0.03}});
   std::size_t at = 0;  // the first number of probe_position/intruder in a row
   for (const TimeSeriesColumn& c : series.columns()) {
