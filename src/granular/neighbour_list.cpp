@@ -343,7 +343,7 @@ void NeighbourList::permute(const std::vector<std::uint32_t>& perm) {
         for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
           const std::uint32_t a = slot[i], b = slot[partner[k]];
           const bool keep = a_owns(a, b);
-          if (!keep && t_at >= 0) {  // seen from the other grain (see the header)
+          if (!keep && t_at >= 0) {            // seen from the other grain (see the header)
             double* e = history.at(k) + t_at;  // (a contact not begun keeps a zero spring)
             if (e[0] != 0 || e[1] != 0 || e[2] != 0)
               for (int c = 0; c < 3; ++c) e[c] = -e[c];
@@ -385,18 +385,18 @@ void NeighbourList::permute(const std::vector<std::uint32_t>& perm) {
 std::vector<std::uint32_t> sort_spatially(Particles& p, double skin,
                                           std::vector<std::uint32_t>& row_start,
                                           std::vector<std::uint32_t>& partner,
-                                          std::vector<ContactHistory>& history) {
+                                          HistoryStore& history) {
   NeighbourList nl;
   nl.configure(p.radius, skin);
   const std::vector<std::uint32_t> perm = nl.spatial_order(p.position);
   p.permute(perm);
   nl.row_start.swap(row_start);
   nl.partner.swap(partner);
-  nl.history.assign(history);  // (the full layout: a bed's history converts to the run's later)
+  std::swap(nl.history, history);  // (in its own layout: NeighbourList::permute reads it)
   nl.permute(perm);
   nl.row_start.swap(row_start);
   nl.partner.swap(partner);
-  history = nl.history.all();
+  std::swap(nl.history, history);
   return perm;
 }
 

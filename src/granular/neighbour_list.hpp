@@ -103,11 +103,11 @@ namespace regolith {
 std::vector<std::uint32_t> sort_spatially(Particles& p, double skin,
                                           std::vector<std::uint32_t>& row_start,
                                           std::vector<std::uint32_t>& partner,
-                                          std::vector<ContactHistory>& history);
+                                          HistoryStore& history);
 // The same for grains without a list.
 inline std::vector<std::uint32_t> sort_spatially(Particles& p, double skin) {
   std::vector<std::uint32_t> row_start, partner;
-  std::vector<ContactHistory> history;
+  HistoryStore history;
   return sort_spatially(p, skin, row_start, partner, history);
 }
 

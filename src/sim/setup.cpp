@@ -323,11 +323,7 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
     const std::uint32_t end = start.pairs.row_start.empty() ? 0 : start.pairs.row_start.back();
     start.pairs.row_start.resize(grains.size() + 1, end);
   }
-  {
-    std::vector<ContactHistory> history = start.pairs.history.all();
-    sort_spatially(grains, d.skin, start.pairs.row_start, start.pairs.partner, history);
-    start.pairs.history.assign(history);
-  }
+  sort_spatially(grains, d.skin, start.pairs.row_start, start.pairs.partner, start.pairs.history);
 
   // the grains move into the simulation (a bed's start keeps its own copy for the springs)
   if (have_start) start.particles = grains;

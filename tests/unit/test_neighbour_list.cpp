@@ -126,7 +126,7 @@ TEST(NeighbourList, SpatialSortKeepsPairsAndHistory) {
       ++pairs;
     }
   std::vector<std::uint32_t> rows = nl.row_start, partners = nl.partner;
-  std::vector<ContactHistory> hist = nl.history.all();
+  HistoryStore hist = nl.history;
   const Particles before = p;
   const auto perm = sort_spatially(p, skin, rows, partners, hist);
   std::size_t moved = 0;
@@ -150,9 +150,10 @@ TEST(NeighbourList, SpatialSortKeepsPairsAndHistory) {
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::uint32_t k = rows[i]; k < rows[i + 1]; ++k) {
       const auto a = p.id[i], b = p.id[partners[k]];
-      ASSERT_EQ(hist[k].tangential_spring, (a < b ? 1.0 : -1.0) * tag(a, b));
-      ASSERT_EQ(hist[k].rolling_spring, 2.0 * tag(a, b));
-      ASSERT_EQ(hist[k].twisting_spring, double(std::min(a, b)) * 1e5 + double(std::max(a, b)));
+      const ContactHistory h = hist.load(k);
+      ASSERT_EQ(h.tangential_spring, (a < b ? 1.0 : -1.0) * tag(a, b));
+      ASSERT_EQ(h.rolling_spring, 2.0 * tag(a, b));
+      ASSERT_EQ(h.twisting_spring, double(std::min(a, b)) * 1e5 + double(std::max(a, b)));
       flipped += a > b;
     }
   EXPECT_EQ(hist.size(), pairs);
