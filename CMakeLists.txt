@@ -89,7 +89,7 @@ set(REGOLITH_PUBLIC_HEADERS
     regolith.hpp
     core/error.hpp core/profile.hpp core/state_archive.hpp core/types.hpp core/version.hpp
     granular/bed.hpp granular/contact_law.hpp granular/material.hpp
-    granular/neighbour_list.hpp granular/particles.hpp
+    granular/neighbour_list.hpp granular/pair_geometry.hpp granular/particles.hpp
     io/checkpoint.hpp io/data_dir.hpp io/run_output.hpp io/run_summary.hpp io/scenario_reader.hpp
     model/scenario.hpp
     rigid/rigid_bodies.hpp rigid/thrusters.hpp

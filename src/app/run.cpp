@@ -214,6 +214,7 @@ int command_validate(const std::string& file, const std::vector<std::string>& ov
   const DerivedTimestep d = derive_timestep(in, masses);
   std::cerr << speed_warnings(initial_speeds(s), d, in);
   check_sensor_rates(s, d.dt);
+  check_periodic_box(s, masses.radius, d.skin);
   std::cout << "scenario " << s.path.string() << " is valid: '" << s.name << "', " << masses.size()
             << " grains, " << s.walls.size() << " walls, " << s.bodies.size() << " dynamic bodies, "
             << s.joints.size() << " joints, " << s.materials.size() << " materials, duration "
@@ -388,7 +389,8 @@ int run_scenario(const RunOptions& o) {
   std::unique_ptr<RunOutput> out;
   try {
     out = std::make_unique<RunOutput>(o.out_dir, stem, header.str(), material_names, sim.grains,
-                                      grain_fields(), series.columns(), meshes_for(surfaces, sim),
+                                      grain_fields(sim.settings().box.any()), series.columns(),
+                                      meshes_for(surfaces, sim),
                                       recorded_bodies, std::move(sensors), continue_after);
   } catch (const std::invalid_argument& e) {
     if (continue_after < 0) throw;

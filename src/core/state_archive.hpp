@@ -72,7 +72,7 @@ class StateArchive {
   }
 
  protected:
-  enum class Type { kF64, kI64, kU32, kU16 };
+  enum class Type { kF64, kI64, kU32, kU16, kI32 };
 
   // Writing: one scalar of `type` at `data`; reading: into `data`.
   virtual void scalar(const char* name, Type type, void* data, const char* unit) = 0;
@@ -103,6 +103,13 @@ struct StateArchive::Element<Vec3> {
   static constexpr Type type = Type::kF64;
   static constexpr std::size_t width = 3;
   static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
+};
+template <>
+struct StateArchive::Element<Eigen::Matrix<std::int32_t, 3, 1>> {
+  static constexpr Type type = Type::kI32;
+  static constexpr std::size_t width = 3;
+  static_assert(sizeof(Eigen::Matrix<std::int32_t, 3, 1>) == 3 * sizeof(std::int32_t),
+                "an image must be three packed int32");
 };
 template <>
 struct StateArchive::Element<std::int64_t> {

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -60,13 +61,16 @@ namespace {
 
 struct Grid {
   Vec3 lo;
-  double cell;
-  int nx, ny, nz;
-  // The grid of the grid grains at positions x: cells of 2 r_grid + skin, coarsened if a stray
-  // grain would make too many of them. A function of the positions alone, so a restored list
-  // gets the grid of its rebuild back from reference_position.
+  Vec3 cell;  // m, per axis: a periodic axis has a whole number of cells across its length
+  int n[3];
+  std::array<bool, 3> periodic{false, false, false};
+  // The grid of the grid grains at positions x: cells of at least 2 r_grid + skin, coarsened if
+  // a stray grain would make too many of them; along a periodic axis the box's length cut into
+  // whole cells (positions are wrapped into the box at each rebuild). A function of the
+  // positions alone, so a restored list gets the grid of its rebuild back from
+  // reference_position.
   static Grid of(const std::vector<Vec3>& x, const std::vector<std::uint8_t>& large,
-                 double cell_size) {
+                 double cell_size, const PeriodicBox& box) {
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
     Vec3 hi = -lo;
     std::size_t n_grid = 0;
@@ -77,34 +81,79 @@ struct Grid {
       ++n_grid;
     }
     Grid g;
-    g.cell = cell_size;
+    g.periodic = box.periodic;
     if (n_grid == 0) {
       lo.setZero();
       hi.setZero();
     }
+    for (int a = 0; a < 3; ++a)
+      if (box.periodic[a]) {
+        lo[a] = box.lo[a];
+        hi[a] = box.hi[a];
+      }
     g.lo = lo;
     const double max_cells = 8.0 * static_cast<double>(n_grid) + 1000.0;
+    double size = cell_size;
     for (;;) {
-      const Vec3 ext = (hi - lo) / g.cell;
-      const double cells =
-          (std::floor(ext.x()) + 1) * (std::floor(ext.y()) + 1) * (std::floor(ext.z()) + 1);
+      double cells = 1;
+      for (int a = 0; a < 3; ++a) {
+        const double ext = hi[a] - lo[a];
+        if (box.periodic[a]) {
+          g.n[a] = std::max(1, static_cast<int>(std::floor(ext / size)));
+          g.cell[a] = ext / g.n[a];
+        } else {
+          g.cell[a] = size;
+          g.n[a] = static_cast<int>(ext / size) + 1;
+        }
+        cells *= g.n[a];
+      }
       if (cells <= max_cells) break;
-      g.cell *= 1.5;
+      size *= 1.5;
     }
-    g.nx = static_cast<int>((hi.x() - lo.x()) / g.cell) + 1;
-    g.ny = static_cast<int>((hi.y() - lo.y()) / g.cell) + 1;
-    g.nz = static_cast<int>((hi.z() - lo.z()) / g.cell) + 1;
     return g;
   }
-  int index(const Vec3& x, int& cx, int& cy, int& cz) const {
-    cx = std::clamp(static_cast<int>((x.x() - lo.x()) / cell), 0, nx - 1);
-    cy = std::clamp(static_cast<int>((x.y() - lo.y()) / cell), 0, ny - 1);
-    cz = std::clamp(static_cast<int>((x.z() - lo.z()) / cell), 0, nz - 1);
-    return (cz * ny + cy) * nx + cx;
+  // the cell coordinate of x along an axis, not clamped
+  int raw(const Vec3& x, int a) const {
+    return static_cast<int>(std::floor((x[a] - lo[a]) / cell[a]));
   }
+  int index(const Vec3& x, int& cx, int& cy, int& cz) const {
+    cx = std::clamp(raw(x, 0), 0, n[0] - 1);
+    cy = std::clamp(raw(x, 1), 0, n[1] - 1);
+    cz = std::clamp(raw(x, 2), 0, n[2] - 1);
+    return (cz * n[1] + cy) * n[0] + cx;
+  }
+  // The distinct cells of coordinates c0 .. c1 along axis a, into out:
+  // clipped to the grid along an open axis, wrapped along a periodic one, each once.
+  void cells(int a, int c0, int c1, std::vector<int>& out) const {
+    out.clear();
+    if (!periodic[a]) {
+      for (int c = std::max(c0, 0); c <= std::min(c1, n[a] - 1); ++c) out.push_back(c);
+    } else if (c1 - c0 + 1 >= n[a]) {
+      for (int c = 0; c < n[a]; ++c) out.push_back(c);
+    } else {
+      for (int c = c0; c <= c1; ++c) out.push_back(((c % n[a]) + n[a]) % n[a]);
+    }
+  }
+  // Slabs along axis a: one per cell, except along a periodic axis, where the first and last
+  // cells are neighbours: there ⌊n/3⌋ 3 slabs of one or more whole cells each (so the three
+  // colours alternate around the period too), or a single slab below 3 cells.
+  int slab_count(int a) const {
+    if (!periodic[a]) return n[a];
+    return n[a] < 3 ? 1 : 3 * (n[a] / 3);
+  }
+  int slab_of_cell(int a, int c) const {
+    const int s = slab_count(a);
+    return s == n[a] ? c : static_cast<int>(static_cast<long>(c) * s / n[a]);
+  }
+  int longest_axis() const { return (n[0] >= n[1] && n[0] >= n[2]) ? 0 : (n[1] >= n[2] ? 1 : 2); }
 };
 
 }  // namespace
+
+void NeighbourList::set_box(const PeriodicBox& box) {
+  box_ = box;
+  space_ = PairSpace(box);
+}
 
 void NeighbourList::rebuild(const Particles& p, int threads) {
   const std::size_t n = p.size();
@@ -112,9 +161,9 @@ void NeighbourList::rebuild(const Particles& p, int threads) {
   ++rebuilds;
 
   // --- bin grid grains into cells (counting sort) ---
-  const Grid g = Grid::of(p.position, large_, 2.0 * grid_radius_ + skin_);
+  const Grid g = Grid::of(p.position, large_, 2.0 * grid_radius_ + skin_, box_);
   const std::size_t n_grid = n - large_slots_.size();
-  const std::size_t n_cells = static_cast<std::size_t>(g.nx) * g.ny * g.nz;
+  const std::size_t n_cells = static_cast<std::size_t>(g.n[0]) * g.n[1] * g.n[2];
   cell_start_.assign(n_cells + 1, 0);
   grain_cell_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -144,57 +193,42 @@ void NeighbourList::rebuild(const Particles& p, int threads) {
     const std::size_t i0 = n * t / nt, i1 = n * (t + 1) / nt;
     std::vector<std::uint32_t>& out = part[t];
     out.clear();
+    std::vector<int> axis_cells[3];
     for (std::size_t i = i0; i < i1; ++i) {
       const std::size_t row_begin = out.size();
       const Vec3 xi = p.position[i];
       const double ri = p.radius[i];
-      if (!large_[i]) {
-        int cx, cy, cz;
-        g.index(xi, cx, cy, cz);
-        for (int dz = -1; dz <= 1; ++dz) {
-          const int z = cz + dz;
-          if (z < 0 || z >= g.nz) continue;
-          for (int dy = -1; dy <= 1; ++dy) {
-            const int y = cy + dy;
-            if (y < 0 || y >= g.ny) continue;
-            for (int dx = -1; dx <= 1; ++dx) {
-              const int x = cx + dx;
-              if (x < 0 || x >= g.nx) continue;
-              const std::size_t c = (static_cast<std::size_t>(z) * g.ny + y) * g.nx + x;
-              for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-                const std::uint32_t j = cell_grains_[k];
-                if (j <= i) continue;
-                const double cut = ri + p.radius[j] + skin;
-                if (PairSpace::displacement(xi, p.position[j]).squaredNorm() < cut * cut)
-                  out.push_back(j);
-              }
-            }
-          }
+      // the cells to scan along each axis, each once (a periodic axis wraps)
+      const bool is_large = large_[i] != 0;
+      for (int a = 0; a < 3; ++a) {
+        if (!is_large) {
+          const int c = std::clamp(g.raw(xi, a), 0, g.n[a] - 1);
+          g.cells(a, c - 1, c + 1, axis_cells[a]);
+        } else {  // a large grain owns all its pairs: grid grains within reach, and larger-slot
+                  // large grains
+          const double reach = ri + reach_pad;
+          g.cells(a, g.raw(xi, a) - static_cast<int>(std::ceil(reach / g.cell[a])),
+                  g.raw(xi, a) + static_cast<int>(std::ceil(reach / g.cell[a])), axis_cells[a]);
         }
-      } else {
-        // A large grain owns all its pairs: grid grains within reach, and larger-slot large grains.
-        const double reach = ri + reach_pad;
-        int x0, y0, z0, x1, y1, z1;
-        g.index(xi - Vec3::Constant(reach), x0, y0, z0);
-        g.index(xi + Vec3::Constant(reach), x1, y1, z1);
-        for (int z = z0; z <= z1; ++z)
-          for (int y = y0; y <= y1; ++y)
-            for (int x = x0; x <= x1; ++x) {
-              const std::size_t c = (static_cast<std::size_t>(z) * g.ny + y) * g.nx + x;
-              for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-                const std::uint32_t j = cell_grains_[k];
-                const double cut = ri + p.radius[j] + skin;
-                if (PairSpace::displacement(xi, p.position[j]).squaredNorm() < cut * cut)
-                  out.push_back(j);
-              }
-            }
+      }
+      auto scan = [&](int x, int y, int z) {
+        const std::size_t c = (static_cast<std::size_t>(z) * g.n[1] + y) * g.n[0] + x;
+        for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+          const std::uint32_t j = cell_grains_[k];
+          if (!is_large && j <= i) continue;
+          const double cut = ri + p.radius[j] + skin;
+          if (space_.displacement(xi, p.position[j]).squaredNorm() < cut * cut) out.push_back(j);
+        }
+      };
+      for (int z : axis_cells[2])
+        for (int y : axis_cells[1])
+          for (int x : axis_cells[0]) scan(x, y, z);
+      if (is_large)
         for (std::uint32_t j : large_slots_) {
           if (j <= i) continue;
           const double cut = ri + p.radius[j] + skin;
-          if (PairSpace::displacement(xi, p.position[j]).squaredNorm() < cut * cut)
-            out.push_back(j);
+          if (space_.displacement(xi, p.position[j]).squaredNorm() < cut * cut) out.push_back(j);
         }
-      }
       std::sort(out.begin() + row_begin, out.end());
       count[i] = static_cast<std::uint32_t>(out.size() - row_begin);
     }
@@ -236,17 +270,17 @@ void NeighbourList::rebuild(const Particles& p, int threads) {
 void NeighbourList::assign_slabs() {
   const std::size_t n = reference_position.size();
   if (large_.size() != n) return;  // not configured for these grains: no rows to split
-  const Grid g = Grid::of(reference_position, large_, 2.0 * grid_radius_ + skin_);
+  const Grid g = Grid::of(reference_position, large_, 2.0 * grid_radius_ + skin_, box_);
   // slabs across the longest side, so that there are as many as possible
-  const int axis = (g.nx >= g.ny && g.nx >= g.nz) ? 0 : (g.ny >= g.nz ? 1 : 2);
-  const int n_slabs = axis == 0 ? g.nx : (axis == 1 ? g.ny : g.nz);
+  const int axis = g.longest_axis();
+  const int n_slabs = g.slab_count(axis);
   slab_of_.assign(n, 0);
   slab_start.assign(std::size_t(n_slabs) + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (large_[i]) continue;
     int c[3];
     g.index(reference_position[i], c[0], c[1], c[2]);
-    slab_of_[i] = std::uint32_t(c[axis]);
+    slab_of_[i] = std::uint32_t(g.slab_of_cell(axis, c[axis]));
     ++slab_start[slab_of_[i] + 1];
   }
   for (int s = 0; s < n_slabs; ++s) slab_start[s + 1] += slab_start[s];
@@ -287,10 +321,10 @@ std::vector<std::uint32_t> NeighbourList::spatial_order(const std::vector<Vec3>&
   if (n == 0 || large_.size() != n) return perm;
   // The slabs assign_slabs cuts from these positions: one grid cell (2 r_grid + skin, or
   // coarser) thick across the longest side. Across a slab, cells of 2 r_grid (a grain's width).
-  const Grid g = Grid::of(x, large_, 2.0 * grid_radius_ + skin_);
-  const int axis = (g.nx >= g.ny && g.nx >= g.nz) ? 0 : (g.ny >= g.nz ? 1 : 2);
+  const Grid g = Grid::of(x, large_, 2.0 * grid_radius_ + skin_, box_);
+  const int axis = g.longest_axis();
   const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-  const double cell = grid_radius_ > 0 ? 2.0 * grid_radius_ : g.cell;
+  const double cell = grid_radius_ > 0 ? 2.0 * grid_radius_ : g.cell.minCoeff();
   // (key, old slot): the slot breaks ties, so the order is stable
   std::vector<std::pair<std::uint64_t, std::uint32_t>> key(n);
   for (std::size_t i = 0; i < n; ++i) {

@@ -7,7 +7,8 @@
 // merge of the old and the new row. Cost per rebuild is linear in the number of grains.
 //
 // Slabs, for threads without write conflicts: the grid's cells are cut into slabs one cell
-// thick across the longest side of the bed. A grid grain's partners lie in the 27 cells about
+// thick across the longest side of the bed (along a periodic side a multiple of three slabs of
+// whole cells, so that the colours below also alternate across the periodic face). A grid grain's partners lie in the 27 cells about
 // its own, so a row of slab s writes only grains of slabs s-1, s and s+1, and rows of slabs
 // three apart never write the same grain. The pair pass runs the slabs in three colours
 // (s mod 3), each colour's slabs side by side, and each slab's rows in slot order: every grain
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "contact_law.hpp"
+#include "pair_geometry.hpp"
 #include "particles.hpp"
 
 namespace regolith {
@@ -39,6 +41,13 @@ class NeighbourList : public PairList {
  public:
   // Classifies grains (radii are constant over a run) and sets the skin (m).
   void configure(const std::vector<double>& radius, double skin, double large_factor = 4.0);
+
+  // The space the grains live in (open unless set): periodic axes wrap the cell grid and give
+  // the nearest image of each pair. Set before the first rebuild; grains must be wrapped into
+  // the box before each (Simulation does it).
+  void set_box(const PeriodicBox& box);
+  const PeriodicBox& box() const { return box_; }
+  const PairSpace& space() const { return space_; }
 
   // m, the largest grain displacement since the last rebuild (the step's kick_drift stage
   // computes it on the way; this is for a restored list).
@@ -84,6 +93,8 @@ class NeighbourList : public PairList {
 
  private:
   double skin_ = 0;
+  PeriodicBox box_;
+  PairSpace space_;
   double grid_radius_ = 0;           // m, largest radius of a grid grain
   std::vector<std::uint8_t> large_;  // (n) 1 for large grains
   std::vector<std::uint32_t> large_slots_;

@@ -5,7 +5,7 @@ namespace regolith {
 bool Particles::consistent() const {
   const std::size_t n = size();
   return position.size() == n && velocity.size() == n && spin.size() == n && force.size() == n &&
-         torque.size() == n && mass.size() == n && inv_mass.size() == n &&
+         torque.size() == n && image.size() == n && mass.size() == n && inv_mass.size() == n &&
          inv_inertia.size() == n && material.size() == n && id.size() == n;
 }
 
@@ -16,6 +16,11 @@ void Particles::serialize(StateArchive& ar) {
   ar.field("spin", spin, "rad/s");
   ar.field("force", force, "N");  // of the last force pass, which the next kick applies
   ar.field("torque", torque, "N m");
+  // (a checkpoint or saved bed of before periodic boxes has none: no period crossed)
+  if (!ar.reading() || ar.has("image"))
+    ar.field("image", image, "1");
+  else
+    image.assign(position.size(), Image::Zero());
   ar.field("radius", radius, "m");
   ar.field("mass", mass, "kg");
   ar.field("inv_mass", inv_mass, "1/kg");

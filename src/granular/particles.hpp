@@ -11,6 +11,7 @@
 
 #include "../core/state_archive.hpp"
 #include "../core/types.hpp"
+#include "pair_geometry.hpp"
 
 namespace regolith {
 
@@ -21,6 +22,7 @@ struct Particles {
   std::vector<Vec3> spin;      // angular velocity, rad/s
   std::vector<Vec3> force;     // N, from the last force pass
   std::vector<Vec3> torque;    // N m, about the grain centre, from the last force pass
+  std::vector<Image> image;    // periods crossed along each periodic axis (pair_geometry.hpp)
   // per-grain constants
   std::vector<double> radius;       // m
   std::vector<double> mass;         // kg
@@ -44,6 +46,7 @@ struct Particles {
     spin.push_back(w);
     force.push_back(Vec3::Zero());
     torque.push_back(Vec3::Zero());
+    image.push_back(Image::Zero());
     radius.push_back(r);
     mass.push_back(m);
     inv_mass.push_back(1.0 / m);
@@ -58,6 +61,7 @@ struct Particles {
     spin.reserve(n);
     force.reserve(n);
     torque.reserve(n);
+    image.reserve(n);
     radius.reserve(n);
     mass.reserve(n);
     inv_mass.reserve(n);
@@ -72,6 +76,7 @@ struct Particles {
   void permute(const std::vector<std::uint32_t>& perm) {
     permute_arrays(perm, position, velocity, spin, force, torque);
     permute_arrays(perm, radius, mass, inv_mass, inv_inertia);
+    permute_arrays(perm, image);
     permute_arrays(perm, material);
     permute_arrays(perm, id);
   }

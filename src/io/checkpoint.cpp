@@ -184,6 +184,8 @@ class Hdf5Writer final : public StateArchive {
         return {H5T_STD_U32LE, H5T_NATIVE_UINT32};
       case Type::kU16:
         return {H5T_STD_U16LE, H5T_NATIVE_UINT16};
+      case Type::kI32:
+        return {H5T_STD_I32LE, H5T_NATIVE_INT32};
     }
     throw std::logic_error("element type");
   }
@@ -355,6 +357,8 @@ class Hdf5Reader final : public StateArchive {
         return H5T_STD_U32LE;
       case Type::kU16:
         return H5T_STD_U16LE;
+      case Type::kI32:
+        return H5T_STD_I32LE;
     }
     throw std::logic_error("element type");
   }
@@ -368,6 +372,8 @@ class Hdf5Reader final : public StateArchive {
         return H5T_NATIVE_UINT32;
       case Type::kU16:
         return H5T_NATIVE_UINT16;
+      case Type::kI32:
+        return H5T_NATIVE_INT32;
     }
     throw std::logic_error("element type");
   }

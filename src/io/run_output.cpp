@@ -112,6 +112,8 @@ hid_t stored_type(NumberType t) {
       return H5T_STD_I64LE;
     case NumberType::kUInt16:
       return H5T_STD_U16LE;
+    case NumberType::kInt32:
+      return H5T_STD_I32LE;
     case NumberType::kFloat64:
       break;
   }
@@ -124,6 +126,8 @@ hid_t native_type(NumberType t) {
       return H5T_NATIVE_INT64;
     case NumberType::kUInt16:
       return H5T_NATIVE_UINT16;
+    case NumberType::kInt32:
+      return H5T_NATIVE_INT32;
     case NumberType::kFloat64:
       break;
   }
@@ -132,7 +136,7 @@ hid_t native_type(NumberType t) {
 
 // Bytes of one number of a type.
 std::size_t number_bytes(NumberType t) {
-  return t == NumberType::kUInt16 ? 2 : 8;
+  return t == NumberType::kUInt16 ? 2 : t == NumberType::kInt32 ? 4 : 8;
 }
 
 // XDMF's NumberType and Precision (bytes) of a stored type.
@@ -142,6 +146,8 @@ std::pair<const char*, const char*> xdmf_type(NumberType t) {
       return {"Int", "8"};
     case NumberType::kUInt16:
       return {"UInt", "2"};
+    case NumberType::kInt32:
+      return {"Int", "4"};
     case NumberType::kFloat64:
       break;
   }

@@ -18,7 +18,7 @@
 namespace regolith {
 
 // How the numbers of a dataset are stored.
-enum class NumberType { kFloat64, kInt64, kUInt16 };
+enum class NumberType { kFloat64, kInt64, kUInt16, kInt32 };
 
 // The values of one per-grain field: `grains` groups of `width` packed numbers of its type.
 struct FieldView {

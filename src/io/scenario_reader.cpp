@@ -1226,6 +1226,22 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
     t.finish();
   }
 
+  if (top.has_table("periodic")) {  // (the check against the interaction range is the set-up's)
+    TableReader t = top.table("periodic");
+    for (int a = 0; a < 3; ++a) {
+      const std::string key(1, "xyz"[a]);
+      if (!t.has(key)) continue;
+      const std::vector<double> b = t.numbers(key);
+      t.require(b.size() == 2 && b[0] < b[1], key,
+                "must be [lo, hi] with lo < hi: the box's bounds along " + key + " (m)");
+      s.box.periodic[a] = true;
+      s.box.lo[a] = b[0];
+      s.box.hi[a] = b[1];
+    }
+    t.require(s.box.any(), "x", "[periodic] needs at least one of x, y, z = [lo, hi] (m)");
+    t.finish();
+  }
+
   {
     TableReader mats = top.table("materials");
     for (const std::string& name : mats.keys()) {
@@ -1541,6 +1557,7 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
     if (const toml::node* n = root.at_path("grains.bed").node()) inputs.insert("bed", *n);
     if (const toml::node* n = root.at_path("simulation.gravity").node())
       inputs.insert("gravity", *n);
+    if (const toml::node* n = root.get("periodic")) inputs.insert("periodic", *n);
     clear_inline(inputs);
     std::ostringstream text;
     text << inputs;

@@ -15,6 +15,7 @@
 #include "../core/types.hpp"
 #include "../granular/bed.hpp"
 #include "../granular/material.hpp"
+#include "../granular/pair_geometry.hpp"
 #include "../rigid/rigid_bodies.hpp"
 #include "../sensors/imu.hpp"
 #include "../walls/wall.hpp"
@@ -99,6 +100,7 @@ struct Scenario {
   // steps between re-sorts of the grains into memory order (0 = never; as LAMMPS' atom_modify
   // sort, whose default is 1000 steps too)
   std::int64_t resort_every = 1000;
+  PeriodicBox box;  // [periodic]: the axes along which grains wrap, and their bounds
 
   std::vector<Material> materials;
   std::map<std::string, std::uint16_t> material_index;

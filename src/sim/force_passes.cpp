@@ -46,6 +46,7 @@ REGOLITH_FLATTEN PassStats pair_rows(Particles& p, NeighbourList& list, const Pa
   // a compiled combination's layout is a constant, so only its fields move
   const HistoryLayout layout = law_history_layout<Law>(list.history.layout());
   const ContactHistory fresh;  // a contact not begun
+  const PairSpace space = ctx.space;
   for (std::size_t q = 0; q < count; ++q) {
     const std::uint32_t i = rows[q];
     const std::uint32_t k0 = list.row_start[i], k1 = list.row_start[i + 1];
@@ -56,7 +57,7 @@ REGOLITH_FLATTEN PassStats pair_rows(Particles& p, NeighbourList& list, const Pa
     Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
     for (std::uint32_t k = k0; k < k1; ++k) {
       const std::uint32_t j = list.partner[k];
-      const Vec3 d = PairSpace::displacement(xi, x[j]);
+      const Vec3 d = space.displacement(xi, x[j]);
       const double dist2 = d.squaredNorm();
       const double rsum = ri + r[j];
       // a pair can close this gap in half a step, or is bonded across it

@@ -7,6 +7,7 @@
 
 #include "../granular/contact_law.hpp"
 #include "../granular/neighbour_list.hpp"
+#include "../granular/pair_geometry.hpp"
 #include "../granular/particles.hpp"
 #include "../walls/wall.hpp"
 #include "../walls/wall_contacts.hpp"
@@ -39,6 +40,7 @@ struct PassContext {
   // speed times dt): the kernel resolves contact onset within the step (contact_law.hpp)
   double pair_gap_reach = 0;
   double bond_reach = 0;  // m, bound on the range of cohesive bonds (0 without cohesion)
+  PairSpace space;        // the pairs' geometry: nearest images along periodic axes
   std::vector<ContactRecord>* records = nullptr;  // per thread, or null: wall passes record there
   std::vector<Vec3>* wall_scratch = nullptr;      // the wall passes' per-chunk sums
 };

@@ -58,9 +58,12 @@ Vec3 contact_force(const Simulation& sim, std::size_t i) {
 template <class T>
 constexpr NumberType number_type_of() {
   static_assert(std::is_same_v<T, std::int64_t> || std::is_same_v<T, std::uint16_t> ||
-                    std::is_same_v<T, double> || std::is_same_v<T, Vec3>,
+                    std::is_same_v<T, double> || std::is_same_v<T, Vec3> ||
+                    std::is_same_v<T, Image>,
                 "no stored type for this element type");
-  if constexpr (std::is_same_v<T, std::int64_t>) {
+  if constexpr (std::is_same_v<T, Image>) {
+    return NumberType::kInt32;
+  } else if constexpr (std::is_same_v<T, std::int64_t>) {
     return NumberType::kInt64;
   } else if constexpr (std::is_same_v<T, std::uint16_t>) {
     return NumberType::kUInt16;
@@ -72,13 +75,14 @@ constexpr NumberType number_type_of() {
 // A per-grain field: one array of Particles, `member`; its shape and stored type follow from
 // the array's element type.
 template <auto member>
-Recorder grain(const char* name, const char* unit, Sampling when, const char* meaning) {
+Recorder grain(const char* name, const char* unit, Sampling when, const char* meaning,
+               Source source = Source::kGrains) {
   using T = typename std::remove_reference_t<decltype(std::declval<const Particles&>().*
                                                       member)>::value_type;
   return {name,
           unit,
-          std::is_same_v<T, Vec3> ? Shape::kVector : Shape::kScalar,
-          Source::kGrains,
+          std::is_same_v<T, Vec3> || std::is_same_v<T, Image> ? Shape::kVector : Shape::kScalar,
+          source,
           when,
           meaning,
           number_type_of<T>(),
@@ -149,6 +153,10 @@ std::vector<Recorder> make_registry() {
       grain<&Particles::position>("position", "m", snapshot, "grain centre"),
       grain<&Particles::velocity>("velocity", "m/s", snapshot, "grain velocity"),
       grain<&Particles::spin>("spin", "rad/s", snapshot, "grain angular velocity"),
+      grain<&Particles::image>("image", "1", snapshot,
+                               "periods crossed along x, y, z: the unwrapped centre is position "
+                               "+ image (hi - lo) along each periodic axis",
+                               S::kPeriodicGrains),
 
       row("kinetic_energy", "J", kScalar, S::kRun,
           "translational + rotational kinetic energy of the grains and bodies",
@@ -226,8 +234,12 @@ std::vector<Recorder> make_registry() {
           "branch of the hysteretic spring: +1 compressing, -1 extending, 0 locked (at rest)",
           [](Ctx c, std::size_t j) -> Sampled { return double(c.bodies().joint_state(j).branch); }),
 
-      row("grain_position", "m", kVector, S::kNamedGrain, "centre of the grain",
-          [](Ctx c, std::size_t k) -> Sampled { return c.sim.grains.position[c.named_slot(k)]; }),
+      row("grain_position", "m", kVector, S::kNamedGrain,
+          "centre of the grain (unwrapped across periodic faces)",
+          [](Ctx c, std::size_t k) -> Sampled {
+            const std::size_t i = c.named_slot(k);
+            return c.sim.settings().box.unwrapped(c.sim.grains.position[i], c.sim.grains.image[i]);
+          }),
       row("grain_velocity", "m/s", kVector, S::kNamedGrain, "velocity of the grain",
           [](Ctx c, std::size_t k) -> Sampled { return c.sim.grains.velocity[c.named_slot(k)]; }),
       row("grain_spin", "rad/s", kVector, S::kNamedGrain, "angular velocity of the grain",
@@ -239,8 +251,12 @@ std::vector<Recorder> make_registry() {
       row("penetration_depth", "m", kScalar, S::kProbe,
           "depth of the lowest point below the undisturbed bed surface",
           [](Ctx c, std::size_t k) -> Sampled { return penetration(c.sim, c.probes[k]); }),
-      row("probe_position", "m", kVector, S::kGrainProbe, "centre of the grain",
-          [](Ctx c, std::size_t k) -> Sampled { return c.sim.grains.position[c.slot(k)]; }),
+      row("probe_position", "m", kVector, S::kGrainProbe,
+          "centre of the grain (unwrapped across periodic faces)",
+          [](Ctx c, std::size_t k) -> Sampled {
+            const std::size_t i = c.slot(k);
+            return c.sim.settings().box.unwrapped(c.sim.grains.position[i], c.sim.grains.image[i]);
+          }),
       row("probe_velocity", "m/s", kVector, S::kGrainProbe, "velocity of the grain",
           [](Ctx c, std::size_t k) -> Sampled { return c.sim.grains.velocity[c.slot(k)]; }),
       row("probe_contact_force", "N", kVector, S::kGrainProbe,
@@ -298,6 +314,7 @@ enum class Family { kGrains, kRun, kWall, kBody, kJoint, kNamedGrain, kProbe };
 Family family_of(Source s) {
   switch (s) {
     case Source::kGrains:
+    case Source::kPeriodicGrains:
       return Family::kGrains;
     case Source::kRun:
       return Family::kRun;
@@ -386,6 +403,8 @@ const char* source_text(Source s) {
   switch (s) {
     case Source::kGrains:
       return "each grain";
+    case Source::kPeriodicGrains:
+      return "each grain, in a run with a periodic axis";
     case Source::kRun:
       return "the run";
     case Source::kWall:
@@ -420,6 +439,8 @@ const char* type_text(NumberType t) {
       return "int64";
     case NumberType::kUInt16:
       return "uint16";
+    case NumberType::kInt32:
+      return "int32";
     case NumberType::kFloat64:
       break;
   }
@@ -441,10 +462,10 @@ const std::vector<Recorder>& registered_recorders() {
   return registry;
 }
 
-std::vector<GrainField> grain_fields() {
+std::vector<GrainField> grain_fields(bool periodic) {
   std::vector<GrainField> fields;
   for (const Recorder& r : registered_recorders())
-    if (r.source == Source::kGrains)
+    if (r.source == Source::kGrains || (periodic && r.source == Source::kPeriodicGrains))
       fields.push_back({r.name, r.unit, int(r.shape), r.type, r.sampling == Sampling::kSnapshot,
                         r.meaning, r.field});
   return fields;

@@ -21,6 +21,7 @@ namespace regolith {
 // or one column per wall, body, ... (named QUANTITY/NAME after it).
 enum class Source {
   kGrains,
+  kPeriodicGrains,  // each grain, in a run with a periodic axis
   kRun,
   kWall,
   kBody,
@@ -99,7 +100,7 @@ struct Recorder {
 const std::vector<Recorder>& registered_recorders();
 
 // The per-grain recorders, as RunOutput writes them.
-std::vector<GrainField> grain_fields();
+std::vector<GrainField> grain_fields(bool periodic = false);
 
 // The sensor recorders' columns, the same for every sensor, and one sample's values in their
 // order (vectors as 3 numbers).

@@ -118,6 +118,7 @@ ScenarioFingerprint scenario_fingerprint(const Scenario& s, const Particles& g,
   contact.text(toml_text(root, "contact"));
   Hash walls;
   walls.text(toml_text(root, "walls"));
+  walls.text(toml_text(root, "periodic"));  // the box's faces bound the grains as walls do
   // the body presets' walls are in no table of the scenario, only the presets' names are
   if (!s.body_presets.empty()) walls.text(s.body_presets);
   for (const Wall& w : s.walls)

@@ -43,6 +43,7 @@ SimulationSettings settings_for(const Scenario& s, const DerivedTimestep& d, int
   st.models = s.contact.models;
   st.max_overlap_ratio = s.max_overlap_ratio;
   st.resort_every = s.resort_every;
+  st.box = s.box;
   return st;
 }
 
@@ -239,17 +240,39 @@ Particles grain_masses(const Scenario& s) {
   return p;
 }
 
+void check_periodic_box(const Scenario& s, const std::vector<double>& radius, double skin) {
+  double r_max = 0;
+  for (double r : radius) r_max = std::max(r_max, r);
+  const double range = 2 * r_max + skin;  // the farthest two grains' centres may interact
+  for (int a = 0; a < 3; ++a) {
+    if (!s.box.periodic[a]) continue;
+    const double L = s.box.length(a);
+    if (L >= 2 * range) continue;
+    std::ostringstream m;
+    m << "the box is " << L << " m long along "
+      << "xyz"[a] << ", less than twice the interaction range (2 x (2 r_max + skin) = 2 x (2 x "
+      << r_max << " + " << skin << ") = " << 2 * range
+      << " m): a grain would meet two images of another; make the box longer";
+    throw InputError(s.path.string(), std::string("periodic.") + "xyz"[a],
+                     "[" + std::to_string(s.box.lo[a]) + ", " + std::to_string(s.box.hi[a]) + "]",
+                     m.str());
+  }
+}
+
 void check_initial_overlaps(const std::string& file, double max_initial_overlap, const Particles& p,
-                            const std::vector<Wall>& walls, std::size_t first_checked) {
+                            const std::vector<Wall>& walls, std::size_t first_checked,
+                            const PeriodicBox& box) {
   NeighbourList nl;
   nl.configure(p.radius, 0.0);
+  nl.set_box(box);
   nl.rebuild(p, 1);
   const double bound = max_initial_overlap;
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
       const std::size_t j = nl.partner[k];
       if (i < first_checked && j < first_checked) continue;
-      const double overlap = p.radius[i] + p.radius[j] - (p.position[i] - p.position[j]).norm();
+      const double overlap =
+          p.radius[i] + p.radius[j] - nl.space().displacement(p.position[i], p.position[j]).norm();
       if (overlap > bound * std::min(p.radius[i], p.radius[j])) {
         std::ostringstream m;
         m << "grains " << p.id[i] << " and " << p.id[j] << " overlap by " << overlap << " m ("
@@ -500,7 +523,9 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
     grains.add(static_cast<std::int64_t>(grains.size()), g.position, g.velocity, g.spin, g.radius,
                density_of(s, g), g.material);
   }
-  check_initial_overlaps(s.path.string(), s.max_initial_overlap, grains, s.walls, unchecked);
+  check_periodic_box(s, grains.radius, d.skin);
+  for (std::size_t i = 0; i < grains.size(); ++i) s.box.wrap(grains.position[i], grains.image[i]);
+  check_initial_overlaps(s.path.string(), s.max_initial_overlap, grains, s.walls, unchecked, s.box);
   // every grain in the memory order of the neighbour list (bed, file and listed grains alike;
   // grains mix while settling), the bed's springs with them
   if (have_start) {

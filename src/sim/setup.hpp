@@ -71,8 +71,13 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress);
 
 // Grain-grain and grain-wall overlaps above max_initial_overlap * radius are refused, with an
 // InputError naming `file`: grains in slots >= first_checked against every grain and wall,
-// every grain against the walls of bodies.
+// every grain against the walls of bodies. Pairs meet across the faces of a periodic `box`.
 void check_initial_overlaps(const std::string& file, double max_initial_overlap, const Particles& p,
-                            const std::vector<Wall>& walls, std::size_t first_checked);
+                            const std::vector<Wall>& walls, std::size_t first_checked,
+                            const PeriodicBox& box = {});
+
+// Refuses (InputError naming periodic.x, .y or .z) a periodic length below twice the
+// interaction range 2 r_max + skin, across which a grain would meet two images of another.
+void check_periodic_box(const Scenario& s, const std::vector<double>& radius, double skin);
 
 }  // namespace regolith

@@ -41,7 +41,11 @@ Simulation::Simulation(Particles g, std::vector<Wall> w, std::vector<Material> m
   wall_pass_ = wall_pass_for(pair_table_);
   mesh_pass_ = mesh_pass_for(pair_table_);
   group_pass_ = group_pass_for(pair_table_);
-  ctx_ = PassContext{pair_table_.data(), materials_.size(), settings_.dt, settings_.threads};
+  ctx_ = PassContext{};
+  ctx_.pair_table = pair_table_.data();
+  ctx_.n_materials = materials_.size();
+  ctx_.dt = settings_.dt;
+  ctx_.threads = settings_.threads;
   ctx_.bond_reach = bond_reach_;
   if (bond_reach_ > 0 && 2 * bond_reach_ >= settings_.skin)
     throw InputError("contact", "cohesion_range", std::to_string(max_range),
@@ -49,6 +53,8 @@ Simulation::Simulation(Particles g, std::vector<Wall> w, std::vector<Material> m
                          " m for the largest grain) must be below half the Verlet skin (" +
                          std::to_string(settings_.skin) + " m): lower it or raise timestep.skin");
   neighbours_.configure(grains.radius, settings_.skin);
+  neighbours_.set_box(settings_.box);
+  ctx_.space = PairSpace(settings_.box);
   neighbours_.history = HistoryStore(regolith::history_layout(pair_table_));
   diag_.wall_force.assign(walls.size(), Vec3::Zero());
   diag_.wall_torque.assign(walls.size(), Vec3::Zero());
@@ -87,6 +93,7 @@ void Simulation::attach_bodies(std::unique_ptr<RigidBodies> bodies) {
 
 void Simulation::initialize() {
   move_walls();
+  wrap_grains();
   neighbours_.rebuild(grains, settings_.threads);
   rebuild_wall_and_group_lists();
   rebuild_mesh_lists(grains, walls, settings_.skin, mesh_lists_, settings_.threads);
@@ -235,6 +242,9 @@ void Simulation::update_lists(double max_displacement) {
   const double skin = settings_.skin;
   if (settings_.rebuild_every_step) wall_move = 2 * skin;  // both triggers fire
   if (2.0 * max_displacement > skin || settings_.rebuild_every_step) {
+    // a grain wrapped across a periodic face jumped by a period: the wall and mesh lists, built
+    // on positions, follow it
+    if (wrap_grains()) wall_move = 2 * skin;
     neighbours_.rebuild(grains, settings_.threads);
     wall_list_drift_ += max_displacement;
     max_displacement = 0;
@@ -246,6 +256,14 @@ void Simulation::update_lists(double max_displacement) {
   wall_list_drift_ = max_displacement;
   last_rebuild_time_ = time_;
   mark_body_poses();
+}
+
+bool Simulation::wrap_grains() {
+  if (!settings_.box.any()) return false;
+  bool moved = false;
+  for (std::size_t i = 0; i < grains.size(); ++i)
+    moved = settings_.box.wrap(grains.position[i], grains.image[i]) || moved;
+  return moved;
 }
 
 // The forces from scratch (at the start and after a restore): gravity, then the passes.

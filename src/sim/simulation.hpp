@@ -35,6 +35,8 @@ struct SimulationSettings {
   // scenarios default to 1000, simulation.resort_every). Off here, so that a test building a
   // Simulation by hand may keep indexing its grains by slot.
   std::int64_t resort_every = 0;
+  // Periodic axes and their bounds (granular/pair_geometry.hpp); open space by default.
+  PeriodicBox box;
 };
 
 // Per-step quantities computed in the force pass at no extra cost.
@@ -129,6 +131,7 @@ class Simulation {
   void kick(double half_dt);
   void move_walls();
   void update_lists(double max_displacement);
+  bool wrap_grains();  // into the periodic box, counting images; true if a grain moved
   void pair_contacts();
   void wall_contacts(bool meshes);
   void sum_body_forces();

@@ -41,10 +41,11 @@ TEST(Recorders, OutputDocsCarryTheRegisteredTable) {
 TEST(Recorders, EachQuantityIsRegisteredOnce) {
   std::set<std::string> names;
   for (const Recorder& r : registered_recorders()) {
+    const bool per_grain = r.source == Source::kGrains || r.source == Source::kPeriodicGrains;
     EXPECT_TRUE(names.insert(r.name).second) << r.name;
     EXPECT_NE(std::string(r.unit), "") << r.name;
-    EXPECT_EQ(r.source == Source::kGrains, r.field != nullptr) << r.name;
-    EXPECT_EQ(r.source != Source::kGrains && r.source != Source::kSensor &&
+    EXPECT_EQ(per_grain, r.field != nullptr) << r.name;
+    EXPECT_EQ(!per_grain && r.source != Source::kSensor &&
                   r.source != Source::kTouchdown,
               r.sample != nullptr)
         << r.name;
@@ -52,8 +53,7 @@ TEST(Recorders, EachQuantityIsRegisteredOnce) {
     EXPECT_EQ(r.source == Source::kTouchdown, r.sampling == Sampling::kRunEnd) << r.name;
     EXPECT_EQ(r.source == Source::kSensor, r.sensor != nullptr) << r.name;
     EXPECT_EQ(r.source == Source::kSensor, r.sampling == Sampling::kSensorSample) << r.name;
-    EXPECT_EQ(r.source == Source::kGrains,
-              r.sampling == Sampling::kOnce || r.sampling == Sampling::kSnapshot)
+    EXPECT_EQ(per_grain, r.sampling == Sampling::kOnce || r.sampling == Sampling::kSnapshot)
         << r.name;
   }
   std::vector<std::string> fields;
