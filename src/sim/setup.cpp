@@ -253,9 +253,9 @@ void check_periodic_box(const Scenario& s, const std::vector<double>& radius, do
       << "xyz"[a] << ", less than twice the interaction range (2 x (2 r_max + skin) = 2 x (2 x "
       << r_max << " + " << skin << ") = " << 2 * range
       << " m): a grain would meet two images of another; make the box longer";
-    throw InputError(s.path.string(), std::string("periodic.") + "xyz"[a],
-                     "[" + std::to_string(s.box.lo[a]) + ", " + std::to_string(s.box.hi[a]) + "]",
-                     m.str());
+    std::ostringstream v;
+    v << "[" << s.box.lo[a] << ", " << s.box.hi[a] << "]";
+    throw InputError(s.path.string(), std::string("periodic.") + "xyz"[a], v.str(), m.str());
   }
 }
 
