@@ -414,8 +414,8 @@ GrainFile read_lammps(const fs::path& path, std::istream& in) {
         for (std::size_t c = 7; c < v.size(); ++c)
           if (parse_integer(path, v[c], line, c + 1, names[c]) != 0)
             fail(path, where(line, c + 1, names[c]) + " = " + v[c] +
-                           ": must be 0; regolith has no periodic boundaries (write the data "
-                           "file with unwrapped positions and zero image flags)");
+                           ": must be 0: write the data file with unwrapped positions and zero "
+                           "image flags (a scenario's [periodic] box wraps them itself)");
         out.grains.push_back(std::move(g));
       }
       std::vector<IdLine> ids(out.grains.size());

@@ -1238,8 +1238,8 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
       s.box.lo[a] = b[0];
       s.box.hi[a] = b[1];
     }
-    t.require(s.box.any(), "x", "[periodic] needs at least one of x, y, z = [lo, hi] (m)");
     t.finish();
+    t.require(s.box.any(), "x", "[periodic] needs at least one of x, y, z = [lo, hi] (m)");
   }
 
   {

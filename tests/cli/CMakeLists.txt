@@ -72,6 +72,11 @@ regolith_input_error(unknown_body_preset_shape "base\\.toml: key 'bodies\\.0\\.s
 regolith_input_error(body_preset_without_material "base\\.toml: key 'bodies\\.0\\.material': is required: the \\[materials\\] entry of the preset's walls \\(preset \"tagsam_head\"\\)" validate ${BASE} --set "bodies=[{name=\"head\", preset=\"tagsam_head\"}]")
 regolith_input_error(body_preset_unknown_material "base\\.toml: key 'bodies\\.0\\.material' = \"aluminium\": unknown material \\(defined: glass\\)" validate ${BASE} --set "bodies=[{name=\"head\", preset=\"tagsam_head\", material=\"aluminium\"}]")
 regolith_input_error(set_without_value "--set contactk_n: expected key=value" validate ${BASE} --set contactk_n)
+# [periodic]: bounds in order, only the axes x, y, z, and a box at least twice the interaction
+# range (base.toml: 1 mm grains, skin 0.2 mm: 2 x (2 x 0.001 + 0.0002) = 0.0044 m)
+regolith_input_error(periodic_bounds_reversed "base\\.toml: key 'periodic\\.x' = \\[ 0\\.01, -0\\.01 \\]: must be \\[lo, hi\\] with lo < hi" validate ${BASE} --set "periodic.x=[0.01,-0.01]")
+regolith_input_error(periodic_unknown_axis "base\\.toml: key 'periodic\\.w' = .*unknown key" validate ${BASE} --set "periodic.w=[0,1]")
+regolith_input_error(periodic_box_too_small "base\\.toml: key 'periodic\\.y' = \\[-0\\.002, 0\\.002\\]: the box is 0\\.004 m long along y, less than twice the interaction range .* = 0\\.0044 m\\): a grain would meet two images of another" validate ${BASE} --set "periodic.y=[-0.002,0.002]")
 regolith_input_error(set_index_out_of_range "base\\.toml: key 'grains\\.list\\.5\\.radius' = 1: index 5 is out of range" validate ${BASE} --set grains.list.5.radius=1)
 
 # The checker itself: a program that prints a matching message and then crashes (exit 134) must
@@ -109,7 +114,7 @@ regolith_input_error(grains_zero_density "base\\.toml: key 'grains\\.file' = \"b
 regolith_input_error(grains_not_finite "base\\.toml: key 'grains\\.file' = \"bad/grains_nan\\.csv\": .*grains_nan\\.csv: line 2, column 2 \\(y\\) = nan: must be a finite number" validate ${BASE} --set grains.file=bad/grains_nan.csv)
 regolith_input_error(grains_count_mismatch "base\\.toml: key 'grains\\.file' = \"bad/grains_count\\.data\": .*grains_count\\.data: line 10: the header says 4 atoms, but the Atoms section has 3 lines" validate ${BASE} --set grains.file=bad/grains_count.data --set grains.file_material=glass)
 regolith_input_error(grains_duplicate_id "base\\.toml: key 'grains\\.file' = \"bad/grains_duplicate_id\\.data\": .*grains_duplicate_id\\.data: line 10, column 1 \\(atom-ID\\) = 2: duplicate id \\(first on line 9\\)" validate ${BASE} --set grains.file=bad/grains_duplicate_id.data --set grains.file_material=glass)
-regolith_input_error(grains_image_flags "base\\.toml: key 'grains\\.file' = \"bad/grains_image_flags\\.data\": .*grains_image_flags\\.data: line 9, column 9 \\(ny\\) = -1: must be 0; regolith has no periodic boundaries" validate ${BASE} --set grains.file=bad/grains_image_flags.data --set grains.file_material=glass)
+regolith_input_error(grains_image_flags "base\\.toml: key 'grains\\.file' = \"bad/grains_image_flags\\.data\": .*grains_image_flags\\.data: line 9, column 9 \\(ny\\) = -1: must be 0: write the data file with unwrapped positions and zero image flags" validate ${BASE} --set grains.file=bad/grains_image_flags.data --set grains.file_material=glass)
 regolith_input_error(grains_no_material "base\\.toml: key 'grains\\.file' = 'bad/grains_ok\\.data': give grains\\.file_material = \"NAME\" \\(every grain\\) or grains\\.file_types" validate ${BASE} --set grains.file=bad/grains_ok.data)
 regolith_input_error(grains_unknown_material "base\\.toml: key 'grains\\.file_material' = \"sand\": unknown material \\(defined: glass\\)" validate ${BASE} --set grains.file=bad/grains_ok.data --set grains.file_material=sand)
 regolith_input_error(grains_overlap "base\\.toml: key 'grains': grains 0 and 1 overlap by 0\\.0005 m" run ${BASE} --set grains.file=bad/grains_overlap.csv --out ${CMAKE_CURRENT_BINARY_DIR}/out_grains_overlap)
@@ -310,6 +315,10 @@ set_tests_properties(cli.resolved_scenario_reruns_bit_for_bit PROPERTIES LABELS 
 
 # A penetration probe in a run without a bed: its surface_z is required, and used.
 regolith_input_error(probe_without_bed_needs_surface "base\\.toml: key 'probes\\.0\\.surface_z': is required in a run without bed grains" validate ${BASE} --set grains.list.0.name=ball --set "probes=[{type=\"penetration\", grain=\"ball\"}]")
+add_test(NAME cli.periodic_flight_unwrapped
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/periodic_flight.sh $<TARGET_FILE:regolith>
+                 ${BASE} ${CMAKE_CURRENT_BINARY_DIR}/out_periodic_flight)
+set_tests_properties(cli.periodic_flight_unwrapped PROPERTIES LABELS "cli")
 add_test(NAME cli.probe_without_bed_uses_surface_z
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/probe_without_bed.sh $<TARGET_FILE:regolith>
                  ${BASE} ${CMAKE_CURRENT_BINARY_DIR}/out_probe_without_bed)
