@@ -1415,6 +1415,18 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
       bed.material = material_ref(b, "material", s);
       bed.size = read_size(b.table("size"));
       bed.region = read_region(b.table("region"));
+      {  // a region across a periodic face would place grains over their own images
+        const BedRegion& r = bed.region;
+        const bool box = r.kind == BedRegion::Kind::kBox;
+        const Vec3 lo = box ? r.lo : r.base_center - Vec3(r.radius, r.radius, 0);
+        const Vec3 hi = box ? r.hi : r.base_center + Vec3(r.radius, r.radius, r.height);
+        for (int a = 0; a < 3; ++a)
+          b.require(!s.box.periodic[a] ||
+                        (lo[a] >= s.box.lo[a] - 1e-12 && hi[a] <= s.box.hi[a] + 1e-12),
+                    "region", std::string("must lie inside the [periodic] box along ") + "xyz"[a] +
+                                  " (" + std::to_string(s.box.lo[a]) + " to " +
+                                  std::to_string(s.box.hi[a]) + " m)");
+      }
       bed.gap = b.number("gap", bed.gap);
       b.require(bed.gap >= 0, "gap", "must be >= 0");
       bed.seed = static_cast<std::uint64_t>(b.integer("seed", 1));
