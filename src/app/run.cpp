@@ -62,10 +62,13 @@ PenetrationProbe make_probe(const ProbeSpec& spec, const Scenario& s, const Setu
   }
   if (spec.column_radius > 0) column = spec.column_radius;
   std::vector<double> tops;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.id[i] >= 0 && p.id[i] < std::int64_t(setup.bed_grains) &&  // a bed grain
-        std::hypot(p.position[i].x() - x.x(), p.position[i].y() - x.y()) < column)
-      tops.push_back(p.position[i].z() + p.radius[i]);
+  const PairSpace space(sim.settings().box);  // (the column wraps round a periodic face)
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.id[i] < 0 || p.id[i] >= std::int64_t(setup.bed_grains) || p.id[i] == probe.grain)
+      continue;  // a bed grain, not the probe's own (an intruder settled with the bed)
+    const Vec3 d = space.displacement(x, p.position[i]);
+    if (std::hypot(d.x(), d.y()) < column) tops.push_back(p.position[i].z() + p.radius[i]);
+  }
   if (tops.empty())
     throw InputError(s.path.string(), "probes", probe.name,
                      "no bed grain lies under the probe's grain or body: cannot find the bed "

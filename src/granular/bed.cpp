@@ -79,10 +79,21 @@ struct Room {  // where grains may go: a box, or a vertical cylinder within it
   }
 };
 
+// Whether a grain of radius r at x keeps gap x the sum of radii clear of every `around` grain
+// (a few: tested one by one, since one may be far larger than the grid's cells).
+bool clear_of(const Vec3& x, double r, const std::vector<PlacedGrain>& around, double gap) {
+  for (const PlacedGrain& a : around) {
+    const double d = (r + a.radius) * (1 + gap);
+    if ((a.position - x).squaredNorm() < d * d) return false;
+  }
+  return true;
+}
+
 // Grains of `radii` (largest first) at random points of `room`; false if one found no place
 // within the fill height, which grows by 10% each time up to the room's height.
 bool place_random(const std::vector<double>& radii, const Room& room, double gap,
-                  std::mt19937_64& rng, std::vector<Vec3>& at) {
+                  std::mt19937_64& rng, std::vector<Vec3>& at,
+                  const std::vector<PlacedGrain>& around) {
   const double r_max = radii.front();
   double volume = 0;
   for (double r : radii) volume += 4.0 / 3.0 * kPi * r * r * r;
@@ -122,7 +133,7 @@ bool place_random(const std::vector<double>& radii, const Room& room, double gap
         x.z() = room.lo.z() + r + (fill - 2 * r) * u(rng);
         int i, j, k;
         index(x, i, j, k);
-        bool clear = true;
+        bool clear = clear_of(x, r, around, gap);
         for (int c = std::max(k - 1, 0); c <= std::min(k + 1, nz - 1) && clear; ++c)
           for (int b = std::max(j - 1, 0); b <= std::min(j + 1, ny - 1) && clear; ++b)
             for (int a = std::max(i - 1, 0); a <= std::min(i + 1, nx - 1) && clear; ++a)
@@ -153,7 +164,7 @@ bool place_random(const std::vector<double>& radii, const Room& room, double gap
 void place_grains(const std::vector<double>& radii_in, const BedRegion& region, double gap,
                   double density, std::uint16_t material, std::int64_t first_id,
                   std::mt19937_64& rng, Particles& out, const std::string& file,
-                  const std::string& region_key) {
+                  const std::string& region_key, const std::vector<PlacedGrain>& around) {
   if (radii_in.empty()) return;
   std::vector<double> radii = radii_in;
   std::sort(radii.begin(), radii.end(), std::greater<double>());
@@ -173,7 +184,7 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
     Room room{lo, hi, region.kind == BedRegion::Kind::kCylinder, region.base_center, region.radius};
     std::vector<Vec3> at;
     if ((hi - lo).minCoeff() < 2 * r_max || (room.cylinder && region.radius < r_max) ||
-        !place_random(radii, room, gap, rng, at)) {
+        !place_random(radii, room, gap, rng, at, around)) {
       std::ostringstream m;
       m << "the region holds only " << at.size() << " of the " << radii.size()
         << " grains placed at random (" << kRandomTries
@@ -211,6 +222,8 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
                   std::hypot(x.x() - region.base_center.x(), x.y() - region.base_center.y());
               if (rho > region.radius - r_max) continue;
             }
+            // a grain at this site stays within half a spacing of it (its jitter: below)
+            if (!clear_of(x, 0.5 * spacing, around, 0.0)) continue;
             sites.push_back(x);
           }
     std::sort(sites.begin(), sites.end(), [](const Vec3& p, const Vec3& q) {

@@ -43,7 +43,14 @@ struct BedRegion {
 // Draws `count` radii (m).
 std::vector<double> draw_radii(const SizeDistribution& d, std::size_t count, std::mt19937_64& rng);
 
-// Places grains of the given radii in the region so that no two overlap. On a lattice (cubic or
+// A grain already in place that a bed is filled around (an intruder at the bottom).
+struct PlacedGrain {
+  Vec3 position;
+  double radius;
+};
+
+// Places grains of the given radii in the region so that no two overlap, nor any of them the
+// `around` grains. On a lattice (cubic or
 // face-centred cubic, filled from the bottom up), nearest sites are the largest diameter times
 // (1 + gap) apart and each grain is jittered within its free play. Random: one by one, largest
 // first, each at a uniformly random point of the bottom part of the region (the height that
@@ -53,6 +60,6 @@ std::vector<double> draw_radii(const SizeDistribution& d, std::size_t count, std
 void place_grains(const std::vector<double>& radii, const BedRegion& region, double gap,
                   double density, std::uint16_t material, std::int64_t first_id,
                   std::mt19937_64& rng, Particles& out, const std::string& file,
-                  const std::string& region_key);
+                  const std::string& region_key, const std::vector<PlacedGrain>& around = {});
 
 }  // namespace regolith

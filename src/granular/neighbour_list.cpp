@@ -200,6 +200,7 @@ void NeighbourList::rebuild(const Particles& p, int threads) {
       const double ri = p.radius[i];
       // the cells to scan along each axis, each once (a periodic axis wraps)
       const bool is_large = large_[i] != 0;
+      const bool fixed_i = p.fixed(i);  // two fixed grains never meet
       for (int a = 0; a < 3; ++a) {
         if (!is_large) {
           const int c = std::clamp(g.raw(xi, a), 0, g.n[a] - 1);
@@ -215,7 +216,7 @@ void NeighbourList::rebuild(const Particles& p, int threads) {
         const std::size_t c = (static_cast<std::size_t>(z) * g.n[1] + y) * g.n[0] + x;
         for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
           const std::uint32_t j = cell_grains_[k];
-          if (!is_large && j <= i) continue;
+          if ((!is_large && j <= i) || (fixed_i && p.fixed(j))) continue;
           const double cut = ri + p.radius[j] + skin;
           if (space_.displacement(xi, p.position[j]).squaredNorm() < cut * cut) out.push_back(j);
         }
@@ -225,7 +226,7 @@ void NeighbourList::rebuild(const Particles& p, int threads) {
           for (int x : axis_cells[0]) scan(x, y, z);
       if (is_large)
         for (std::uint32_t j : large_slots_) {
-          if (j <= i) continue;
+          if (j <= i || (fixed_i && p.fixed(j))) continue;
           const double cut = ri + p.radius[j] + skin;
           if (space_.displacement(xi, p.position[j]).squaredNorm() < cut * cut) out.push_back(j);
         }

@@ -32,6 +32,16 @@ struct Particles {
   std::vector<std::int64_t> id;
 
   std::size_t size() const { return radius.size(); }
+  // A fixed grain (glued: at rest, infinite mass and inertia) has inverse mass and inertia 0; its
+  // `mass` stays that of its volume (what a kinetic-energy or weight sum reads, times v = 0).
+  // It feels no walls and no other fixed grain; a grain against it sees an immovable sphere.
+  bool fixed(std::size_t i) const { return inv_mass[i] == 0; }
+  void fix(std::size_t i) {
+    velocity[i].setZero();
+    spin[i].setZero();
+    inv_mass[i] = 0;
+    inv_inertia[i] = 0;
+  }
   // Whether every array has size() entries.
   bool consistent() const;
   // Every array, under its name (a checkpoint's /grains).

@@ -1459,12 +1459,19 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
       gs.density = e.number("density", 0.0);
       e.require(gs.density >= 0, "density", "must be > 0 (kg/m^3), or absent for the material's");
       if (gs.density == 0) e.set("density", s.materials[gs.material].density);
+      gs.fixed = e.boolean("fixed", false);
+      e.require(!gs.fixed || (gs.velocity.isZero() && gs.spin.isZero()), "fixed",
+                "a fixed grain is at rest: give it no velocity or spin");
+      gs.with_bed = e.boolean("with_bed", false);
+      e.require(!gs.with_bed || s.bed.enabled, "with_bed",
+                "needs a [grains.bed] to settle with (the grain is placed before it)");
       e.finish();
       for (const GrainSpec& other : s.grains)
         e.require(gs.name.empty() || other.name != gs.name, "name",
                   "another [[grains.list]] entry has this name");
       s.grains.push_back(gs);
     }
+    if (g.has("fixed_below")) s.fixed_below = g.number("fixed_below");
     g.require(s.bed.enabled || !s.grains.empty() || !s.grains_checkpoint.empty() ||
                   !s.file_grains.empty(),
               "bed",
@@ -1567,6 +1574,13 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
       inputs.insert("walls", kept);
     }
     if (const toml::node* n = root.at_path("grains.bed").node()) inputs.insert("bed", *n);
+    if (const toml::array* list = root.at_path("grains.list").as_array()) {
+      toml::array with_bed;  // the listed grains the bed settles around
+      for (const toml::node& e : *list)
+        if (const toml::table* t = e.as_table(); t && (*t)["with_bed"].value_or(false))
+          with_bed.push_back(*t);
+      if (!with_bed.empty()) inputs.insert("with_bed", with_bed);
+    }
     if (const toml::node* n = root.at_path("simulation.gravity").node())
       inputs.insert("gravity", *n);
     if (const toml::node* n = root.get("periodic")) inputs.insert("periodic", *n);

@@ -29,6 +29,10 @@ struct GrainSpec {
   double radius = 0;
   std::uint16_t material = 0;
   double density = 0;  // kg/m^3; 0 = the material's
+  bool fixed = false;  // glued in place: at rest, infinite mass (Particles::fix)
+  // placed before the bed and settled with it (an intruder at the bottom): one of the bed's
+  // grains from then on, in its saved cache too
+  bool with_bed = false;
 };
 
 struct BedSpec {
@@ -121,6 +125,7 @@ struct Scenario {
   std::string grains_file;             // grains.file as written (a .csv or LAMMPS .data file)
   std::vector<GrainSpec> file_grains;  // its grains, materials resolved, in the file's order
   std::vector<GrainSpec> grains;       // [[grains.list]]
+  std::optional<double> fixed_below;   // m: grains whose centre starts below this z are fixed
 
   TimestepSpec timestep;
   OutputSpec output;

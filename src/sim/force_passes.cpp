@@ -78,8 +78,8 @@ REGOLITH_FLATTEN PassStats pair_rows(Particles& p, NeighbourList& list, const Pa
       c.relative_velocity =
           PairSpace::relative_velocity(v[i], v[j]) - (lj * w[j] + li * w[i]).cross(c.normal);
       c.relative_spin = w[i] - w[j];
-      c.reduced_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
       c.inv_reduced_mass = p.inv_mass[i] + p.inv_mass[j];
+      c.reduced_mass = 1.0 / c.inv_reduced_mass;  // (from the inverses: a fixed grain's is 0)
       c.reduced_inertia = 1.0 / (p.inv_inertia[i] + p.inv_inertia[j]);
       c.effective_radius = li * lj / (li + lj);
       c.hertz_radius = ri * r[j] / rsum;

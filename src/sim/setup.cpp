@@ -380,6 +380,8 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
                              " (materials are numbered in alphabetical order of their names)");
   }
 
+  // the ids of the listed grains the bed settles around: after the checkpoint's grains
+  std::int64_t next_with_bed = static_cast<std::int64_t>(grains.size());
   if (s.bed.enabled) {
     const std::string fingerprint = bed_fingerprint(s, d);
     bool cached = false;
@@ -401,11 +403,20 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
     }
     if (!cached) {
       Particles bed = grains;
+      // listed grains with_bed first, so the bed fills around them (an intruder at the bottom)
+      std::vector<PlacedGrain> around;
+      for (const GrainSpec& g : s.grains) {
+        if (!g.with_bed) continue;
+        bed.add(static_cast<std::int64_t>(bed.size()), g.position, g.velocity, g.spin, g.radius,
+                density_of(s, g), g.material);
+        if (g.fixed) bed.fix(bed.size() - 1);
+        around.push_back({g.position, g.radius});
+      }
       std::mt19937_64 rng(s.bed.seed);
       const std::vector<double> radii = draw_radii(s.bed.size, s.bed.count, rng);
       place_grains(radii, s.bed.region, s.bed.gap, s.materials[s.bed.material].density,
                    s.bed.material, static_cast<std::int64_t>(bed.size()), rng, bed, s.path.string(),
-                   "grains.bed.region");
+                   "grains.bed.region", around);
       sort_spatially(bed, d.skin);  // placed in lattice order: settle in memory order
       SimulationSettings st = settings_for(s, d, threads);
       if (s.bed.settle_gravity) st.gravity = *s.bed.settle_gravity;
@@ -519,10 +530,18 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
   out.bed_grains = grains.size();
 
   for (const GrainSpec& g : s.grains) {
+    if (g.with_bed) {  // settled with the bed: one of its grains now
+      out.named_grain.push_back(next_with_bed++);
+      continue;
+    }
     out.named_grain.push_back(std::int64_t(grains.size()));
     grains.add(static_cast<std::int64_t>(grains.size()), g.position, g.velocity, g.spin, g.radius,
                density_of(s, g), g.material);
+    if (g.fixed) grains.fix(grains.size() - 1);
   }
+  if (s.fixed_below)
+    for (std::size_t i = 0; i < grains.size(); ++i)
+      if (grains.position[i].z() < *s.fixed_below) grains.fix(i);
   check_periodic_box(s, grains.radius, d.skin);
   for (std::size_t i = 0; i < grains.size(); ++i) s.box.wrap(grains.position[i], grains.image[i]);
   check_initial_overlaps(s.path.string(), s.max_initial_overlap, grains, s.walls, unchecked, s.box);

@@ -455,7 +455,8 @@ void Simulation::group_pass(std::size_t g, const PassContext& ctx) {
 double Simulation::kinetic_energy() const {
   double e = bodies_ ? bodies_->kinetic_energy() : 0.0;
   for (std::size_t i = 0; i < grains.size(); ++i)
-    e += 0.5 * grains.mass[i] * grains.velocity[i].squaredNorm() +
+    if (!grains.fixed(i))  // (at rest, of infinite inertia)
+      e += 0.5 * grains.mass[i] * grains.velocity[i].squaredNorm() +
          0.5 / grains.inv_inertia[i] * grains.spin[i].squaredNorm();
   return e;
 }

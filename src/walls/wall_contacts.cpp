@@ -133,7 +133,7 @@ void rebuild_wall_lists(const Particles& p, const std::vector<Wall>& walls, doub
       const std::size_t team = std::size_t(omp_get_num_threads());
       const std::size_t i0 = n * t / team, i1 = n * (t + 1) / team;
       for (std::size_t i = i0; i < i1; ++i)
-        if (wall.closest(p.position[i]).distance < p.radius[i] + skin)
+        if (!p.fixed(i) && wall.closest(p.position[i]).distance < p.radius[i] + skin)
           part[t].push_back(static_cast<std::uint32_t>(i));
     }
     WallContactList fresh;
@@ -208,6 +208,7 @@ void rebuild_mesh_lists(const Particles& p, const std::vector<Wall>& walls, doub
       mine.cand.clear();
       const std::size_t i0 = n * t / team, i1 = n * (t + 1) / team;
       for (std::size_t i = i0; i < i1; ++i) {
+        if (p.fixed(i)) continue;  // (a fixed grain is part of the boundary: no wall contacts)
         const Vec3 local = wall.frame.transpose() * (p.position[i] - wall.origin);
         const std::size_t before = mine.cand.size();
         mesh_candidates(g, local, p.radius[i] + skin, mine.cand);

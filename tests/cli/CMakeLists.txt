@@ -319,6 +319,11 @@ add_test(NAME cli.periodic_flight_unwrapped
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/periodic_flight.sh $<TARGET_FILE:regolith>
                  ${BASE} ${CMAKE_CURRENT_BINARY_DIR}/out_periodic_flight)
 set_tests_properties(cli.periodic_flight_unwrapped PROPERTIES LABELS "cli")
+add_test(NAME cli.intruder_bed_and_fixed_grains
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/intruder_bed.sh $<TARGET_FILE:regolith>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/intruder_bed.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/out_intruder_bed)
+set_tests_properties(cli.intruder_bed_and_fixed_grains PROPERTIES LABELS "cli")
 add_test(NAME cli.probe_without_bed_uses_surface_z
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/probe_without_bed.sh $<TARGET_FILE:regolith>
                  ${BASE} ${CMAKE_CURRENT_BINARY_DIR}/out_probe_without_bed)
