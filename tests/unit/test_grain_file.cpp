@@ -268,7 +268,7 @@ TEST_F(GrainFileTest, BadFilesAreRefusedNamingLineAndColumn) {
       {"d.data", header + "1 1 0.002 2500 0 0 0\n2 1 0.002 -5 0 0 1\n",
        "line 9, column 4 (density) = -5: must be > 0"},
       {"e.data", header + "1 1 0.002 2500 0 0 0 0 0 0\n2 1 0.002 2500 0 0 1 1 0 0\n",
-       "line 9, column 8 (nx) = 1: must be 0; regolith has no periodic boundaries"},
+       "line 9, column 8 (nx) = 1: must be 0: write the data file with unwrapped positions"},
       {"f.data", header + "1 1 0.002 2500 0 0 0\n2 2 0.002 2500 0 0 1\n",
        "line 9, column 2 (atom-type) = 2: must lie in 1..1"},
       {"g.data", header + "1 1 0.002 2500 0 0 0\n2 1 0.002 2500 0 0.x 1\n",
