@@ -393,8 +393,8 @@ int run_scenario(const RunOptions& o) {
   try {
     out = std::make_unique<RunOutput>(o.out_dir, stem, header.str(), material_names, sim.grains,
                                       grain_fields(sim.settings().box.any()), series.columns(),
-                                      meshes_for(surfaces, sim),
-                                      recorded_bodies, std::move(sensors), continue_after);
+                                      meshes_for(surfaces, sim), recorded_bodies,
+                                      std::move(sensors), continue_after);
   } catch (const std::invalid_argument& e) {
     if (continue_after < 0) throw;
     throw InputError(std::string(e.what()) +

@@ -8,11 +8,11 @@
 //
 // Slabs, for threads without write conflicts: the grid's cells are cut into slabs one cell
 // thick across the longest side of the bed (along a periodic side a multiple of three slabs of
-// whole cells, so that the colours below also alternate across the periodic face). A grid grain's partners lie in the 27 cells about
-// its own, so a row of slab s writes only grains of slabs s-1, s and s+1, and rows of slabs
-// three apart never write the same grain. The pair pass runs the slabs in three colours
-// (s mod 3), each colour's slabs side by side, and each slab's rows in slot order: every grain
-// receives its forces in the same order whatever the number of threads, so results are
+// whole cells, so that the colours below also alternate across the periodic face). A grid grain's
+// partners lie in the 27 cells about its own, so a row of slab s writes only grains of slabs s-1, s
+// and s+1, and rows of slabs three apart never write the same grain. The pair pass runs the slabs
+// in three colours (s mod 3), each colour's slabs side by side, and each slab's rows in slot order:
+// every grain receives its forces in the same order whatever the number of threads, so results are
 // bit-identical for any thread count, with no per-thread force buffers.
 #pragma once
 

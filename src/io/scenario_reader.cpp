@@ -1421,11 +1421,11 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
         const Vec3 lo = box ? r.lo : r.base_center - Vec3(r.radius, r.radius, 0);
         const Vec3 hi = box ? r.hi : r.base_center + Vec3(r.radius, r.radius, r.height);
         for (int a = 0; a < 3; ++a)
-          b.require(!s.box.periodic[a] ||
-                        (lo[a] >= s.box.lo[a] - 1e-12 && hi[a] <= s.box.hi[a] + 1e-12),
-                    "region", std::string("must lie inside the [periodic] box along ") + "xyz"[a] +
-                                  " (" + std::to_string(s.box.lo[a]) + " to " +
-                                  std::to_string(s.box.hi[a]) + " m)");
+          b.require(
+              !s.box.periodic[a] || (lo[a] >= s.box.lo[a] - 1e-12 && hi[a] <= s.box.hi[a] + 1e-12),
+              "region",
+              std::string("must lie inside the [periodic] box along ") + "xyz"[a] + " (" +
+                  std::to_string(s.box.lo[a]) + " to " + std::to_string(s.box.hi[a]) + " m)");
       }
       bed.gap = b.number("gap", bed.gap);
       b.require(bed.gap >= 0, "gap", "must be >= 0");

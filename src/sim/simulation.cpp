@@ -457,7 +457,7 @@ double Simulation::kinetic_energy() const {
   for (std::size_t i = 0; i < grains.size(); ++i)
     if (!grains.fixed(i))  // (at rest, of infinite inertia)
       e += 0.5 * grains.mass[i] * grains.velocity[i].squaredNorm() +
-         0.5 / grains.inv_inertia[i] * grains.spin[i].squaredNorm();
+           0.5 / grains.inv_inertia[i] * grains.spin[i].squaredNorm();
   return e;
 }
 

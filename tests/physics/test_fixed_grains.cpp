@@ -30,9 +30,9 @@ std::unique_ptr<Simulation> drop(double r_fixed, double eps) {
   } else {
     walls.push_back(testing::floor_plane());
   }
-  auto sim = std::make_unique<Simulation>(p, walls, std::vector<Material>{material(eps, 1.0, 0.3)},
-                                          contact(k), std::vector<MaterialPairOverride>{},
-                                          settings(dt));
+  auto sim =
+      std::make_unique<Simulation>(p, walls, std::vector<Material>{material(eps, 1.0, 0.3)},
+                                   contact(k), std::vector<MaterialPairOverride>{}, settings(dt));
   sim->initialize();
   return sim;
 }

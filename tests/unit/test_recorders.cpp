@@ -45,8 +45,7 @@ TEST(Recorders, EachQuantityIsRegisteredOnce) {
     EXPECT_TRUE(names.insert(r.name).second) << r.name;
     EXPECT_NE(std::string(r.unit), "") << r.name;
     EXPECT_EQ(per_grain, r.field != nullptr) << r.name;
-    EXPECT_EQ(!per_grain && r.source != Source::kSensor &&
-                  r.source != Source::kTouchdown,
+    EXPECT_EQ(!per_grain && r.source != Source::kSensor && r.source != Source::kTouchdown,
               r.sample != nullptr)
         << r.name;
     EXPECT_EQ(r.source == Source::kTouchdown, r.summary != nullptr) << r.name;
