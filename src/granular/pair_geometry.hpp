@@ -54,15 +54,16 @@ struct PeriodicBox {
   }
 };
 
-// The pair geometry of a box: the plain differences along open axes, the nearest image along
-// periodic ones. An open axis has half-length infinity, so its test is never true and the pair
-// pass of an open run pays two well-predicted comparisons an axis.
+// The pair geometry of a box: the plain difference in open space; along periodic axes, the
+// nearest image. An open run pays one well-predicted test a pair (`periodic` false), and the
+// box's lengths are read only in a periodic one.
 struct PairSpace {
+  bool periodic = false;
   Vec3 length = Vec3::Zero();  // m, periodic lengths (0 along open axes)
   Vec3 half = Vec3::Constant(std::numeric_limits<double>::infinity());  // m, L/2 or infinity
 
   PairSpace() = default;
-  explicit PairSpace(const PeriodicBox& box) {
+  explicit PairSpace(const PeriodicBox& box) : periodic(box.any()) {
     for (int a = 0; a < 3; ++a)
       if (box.periodic[a]) {
         length[a] = box.length(a);
@@ -72,13 +73,17 @@ struct PairSpace {
   // m, from x_i to the nearest image of x_j
   Vec3 displacement(const Vec3& x_i, const Vec3& x_j) const {
     Vec3 d = x_j - x_i;
+    if (periodic) nearest_image(d);
+    return d;
+  }
+  // d (m) to its nearest image: an open axis has half-length infinity, so it never moves
+  void nearest_image(Vec3& d) const {
     for (int a = 0; a < 3; ++a) {
       if (d[a] > half[a])
         d[a] -= length[a];
       else if (d[a] < -half[a])
         d[a] += length[a];
     }
-    return d;
   }
   // m/s, v_j - v_i (an image across a sliding, Lees-Edwards boundary would add the boundary's
   // velocity here)
