@@ -13,7 +13,7 @@ named intruder and a floor wall named "floor" in oscillation:
   bundled scenarios sample at T/32).
 - Its rise speed in cm per oscillation, the thesis' measure: 90% of its rise (from the start to
   its final height, the median over the last fifth of the run) divided by the oscillations it
-  took to get there (heights smoothed by a running median over 9 oscillations, since a lofted
+  took to get there (interpolated between zero phases; heights smoothed by a running median over 9 oscillations, since a lofted
   bed throws the intruder far up for an oscillation or two); a run whose intruder rose less than
   its own radius is reported as "no rise" with the slope of a least-squares line through all
   zero-phase heights instead.
@@ -101,9 +101,11 @@ def analyse(path, intruder, out_dir):
         top = float(np.median(hs[-max(1, len(hs) // 5):]))
         rise = top - h[0]
         if rise >= radius_i:
-            k90 = int(np.argmax(hs >= h[0] + 0.9 * rise))
-            speed = 0.9 * rise / max(k90, 1)
-            how = f"rose {rise * 100:.1f} cm; 90% of it in {k90} oscillations"
+            thr = h[0] + 0.9 * rise
+            k = int(np.argmax(hs >= thr))  # the first zero phase at 90%; the crossing between
+            k90 = k if k == 0 else k - 1 + (thr - hs[k - 1]) / (hs[k] - hs[k - 1])  # linear
+            speed = 0.9 * rise / max(k90, 1e-9)
+            how = f"rose {rise * 100:.1f} cm; 90% of it in {k90:.1f} oscillations"
         else:
             speed = float(np.polyfit(n_osc, h, 1)[0])
             k90 = -1
@@ -195,7 +197,7 @@ def analyse(path, intruder, out_dir):
         fig.tight_layout()
         fig.savefig(os.path.join(out_dir, stem + "_convection.png"), dpi=120)
         plt.close(fig)
-    print(f"{stem}: rise speed {speed * 100:.4f} cm/oscillation ({how}); start {h[0] * 100:.2f} "
+    print(f"{stem}: rise speed {speed * 100:.5f} cm/oscillation ({how}); start {h[0] * 100:.2f} "
           f"cm, final {top * 100:.2f} cm above the floor; {len(rows) - 1} oscillations; "
           f"grain-height spread mean {spread.mean() * 100:.2f} cm, max {spread.max() * 100:.2f} cm")
     return speed, k90

@@ -21,3 +21,7 @@ add_test(NAME view.plot_touchdown
          COMMAND /usr/bin/python3 ${VIEW}/test_plot_touchdown.py $<TARGET_FILE:regolith>
                  ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plot_touchdown)
 set_tests_properties(view.plot_touchdown PROPERTIES LABELS "view")
+add_test(NAME view.brazil_nut_tool
+         COMMAND /usr/bin/python3 ${VIEW}/test_brazil_nut_tool.py ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/brazil_nut_tool)
+set_tests_properties(view.brazil_nut_tool PROPERTIES LABELS "view")
