@@ -25,3 +25,7 @@ add_test(NAME view.brazil_nut_tool
          COMMAND /usr/bin/python3 ${VIEW}/test_brazil_nut_tool.py ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/brazil_nut_tool)
 set_tests_properties(view.brazil_nut_tool PROPERTIES LABELS "view")
+add_test(NAME view.packing_tool
+         COMMAND /usr/bin/python3 ${VIEW}/test_packing_tool.py ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/packing_tool)
+set_tests_properties(view.packing_tool PROPERTIES LABELS "view")
