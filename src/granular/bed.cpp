@@ -81,10 +81,11 @@ struct Room {  // where grains may go: a box, or a vertical cylinder within it
 
 // Whether a grain of radius r at x keeps gap x the sum of radii clear of every `around` grain
 // (a few: tested one by one, since one may be far larger than the grid's cells).
-bool clear_of(const Vec3& x, double r, const std::vector<PlacedGrain>& around, double gap) {
+bool clear_of(const Vec3& x, double r, const std::vector<PlacedGrain>& around, double gap,
+              const PairSpace& space) {
   for (const PlacedGrain& a : around) {
     const double d = (r + a.radius) * (1 + gap);
-    if ((a.position - x).squaredNorm() < d * d) return false;
+    if (space.displacement(x, a.position).squaredNorm() < d * d) return false;
   }
   return true;
 }
@@ -93,7 +94,7 @@ bool clear_of(const Vec3& x, double r, const std::vector<PlacedGrain>& around, d
 // within the fill height, which grows by 10% each time up to the room's height.
 bool place_random(const std::vector<double>& radii, const Room& room, double gap,
                   std::mt19937_64& rng, std::vector<Vec3>& at,
-                  const std::vector<PlacedGrain>& around) {
+                  const std::vector<PlacedGrain>& around, const PairSpace& space) {
   const double r_max = radii.front();
   double volume = 0;
   for (double r : radii) volume += 4.0 / 3.0 * kPi * r * r * r;
@@ -133,7 +134,7 @@ bool place_random(const std::vector<double>& radii, const Room& room, double gap
         x.z() = room.lo.z() + r + (fill - 2 * r) * u(rng);
         int i, j, k;
         index(x, i, j, k);
-        bool clear = clear_of(x, r, around, gap);
+        bool clear = clear_of(x, r, around, gap, space);
         for (int c = std::max(k - 1, 0); c <= std::min(k + 1, nz - 1) && clear; ++c)
           for (int b = std::max(j - 1, 0); b <= std::min(j + 1, ny - 1) && clear; ++b)
             for (int a = std::max(i - 1, 0); a <= std::min(i + 1, nx - 1) && clear; ++a)
@@ -164,7 +165,9 @@ bool place_random(const std::vector<double>& radii, const Room& room, double gap
 void place_grains(const std::vector<double>& radii_in, const BedRegion& region, double gap,
                   double density, std::uint16_t material, std::int64_t first_id,
                   std::mt19937_64& rng, Particles& out, const std::string& file,
-                  const std::string& region_key, const std::vector<PlacedGrain>& around) {
+                  const std::string& region_key, const std::vector<PlacedGrain>& around,
+                  const PeriodicBox& box) {
+  const PairSpace space(box);
   if (radii_in.empty()) return;
   std::vector<double> radii = radii_in;
   std::sort(radii.begin(), radii.end(), std::greater<double>());
@@ -184,7 +187,7 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
     Room room{lo, hi, region.kind == BedRegion::Kind::kCylinder, region.base_center, region.radius};
     std::vector<Vec3> at;
     if ((hi - lo).minCoeff() < 2 * r_max || (room.cylinder && region.radius < r_max) ||
-        !place_random(radii, room, gap, rng, at, around)) {
+        !place_random(radii, room, gap, rng, at, around, space)) {
       std::ostringstream m;
       m << "the region holds only " << at.size() << " of the " << radii.size()
         << " grains placed at random (" << kRandomTries
@@ -223,7 +226,15 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
               if (rho > region.radius - r_max) continue;
             }
             // a grain at this site stays within half a spacing of it (its jitter: below)
-            if (!clear_of(x, 0.5 * spacing, around, 0.0)) continue;
+            if (!clear_of(x, 0.5 * spacing, around, 0.0, space)) continue;
+            // along a periodic axis half a spacing from the sides (a jittered grain reaches that
+            // far from its site), so that no grain meets another's image across a face
+            bool inside = true;
+            for (int a = 0; a < 3; ++a)
+              if (box.periodic[a])
+                inside = inside && x[a] - lo[a] >= 0.5 * spacing - 1e-12 &&
+                         hi[a] - x[a] >= 0.5 * spacing - 1e-12;
+            if (!inside) continue;
             sites.push_back(x);
           }
     std::sort(sites.begin(), sites.end(), [](const Vec3& p, const Vec3& q) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "../core/types.hpp"
+#include "pair_geometry.hpp"
 #include "particles.hpp"
 
 namespace regolith {
@@ -50,7 +51,8 @@ struct PlacedGrain {
 };
 
 // Places grains of the given radii in the region so that no two overlap, nor any of them the
-// `around` grains. On a lattice (cubic or
+// `around` grains (through the faces of a periodic `box` too: lattice sites keep half a spacing
+// from the region's sides along a periodic axis, so jittered grains cannot meet across a face). On a lattice (cubic or
 // face-centred cubic, filled from the bottom up), nearest sites are the largest diameter times
 // (1 + gap) apart and each grain is jittered within its free play. Random: one by one, largest
 // first, each at a uniformly random point of the bottom part of the region (the height that
@@ -60,6 +62,7 @@ struct PlacedGrain {
 void place_grains(const std::vector<double>& radii, const BedRegion& region, double gap,
                   double density, std::uint16_t material, std::int64_t first_id,
                   std::mt19937_64& rng, Particles& out, const std::string& file,
-                  const std::string& region_key, const std::vector<PlacedGrain>& around = {});
+                  const std::string& region_key, const std::vector<PlacedGrain>& around = {},
+                  const PeriodicBox& box = {});
 
 }  // namespace regolith

@@ -110,12 +110,17 @@ BedRelaxation relax_bed(CheckpointState& bed, const std::vector<Wall>& still, co
   const double t0 = relax.time();
   const std::int64_t step0 = relax.step_index();
   const std::size_t n = relax.grains.size();
+  // fixed grains feel no walls and hold up the grains on them: the walls carry less than the
+  // weight, by an amount not known, so only the energy is tested then
+  bool any_fixed = false;
+  for (std::size_t i = 0; i < n; ++i) any_fixed = any_fixed || relax.grains.fixed(i);
   auto measure = [&] {
     r.ke_per_grain = relax.kinetic_energy() / n;
     r.wall_force = 0;
     for (const Vec3& f : relax.diagnostics().wall_force) r.wall_force += f.dot(down);
     const bool at_rest = r.ke_per_grain < ke_target;
-    const bool carried = walls.empty() || std::abs(r.wall_force - r.weight) <= tolerance;
+    const bool carried =
+        walls.empty() || any_fixed || std::abs(r.wall_force - r.weight) <= tolerance;
     return at_rest && carried;
   };
   r.at_rest = measure();
@@ -363,6 +368,7 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
   out.timestep = derive_timestep(timestep_inputs(s), grain_masses(s));  // (the masses freed here)
   const DerivedTimestep& d = out.timestep;
   check_sensor_rates(s, d.dt);
+  if (s.box.any()) check_periodic_box(s, grain_masses(s).radius, d.skin);  // before settling
 
   Particles grains;
   CheckpointState start;
@@ -405,18 +411,25 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
       Particles bed = grains;
       // listed grains with_bed first, so the bed fills around them (an intruder at the bottom)
       std::vector<PlacedGrain> around;
+      const std::size_t first_with_bed = bed.size();
       for (const GrainSpec& g : s.grains) {
         if (!g.with_bed) continue;
         bed.add(static_cast<std::int64_t>(bed.size()), g.position, g.velocity, g.spin, g.radius,
                 density_of(s, g), g.material);
+        s.box.wrap(bed.position.back(), bed.image.back());
         if (g.fixed) bed.fix(bed.size() - 1);
-        around.push_back({g.position, g.radius});
+        around.push_back({bed.position.back(), g.radius});
       }
+      // those grains against each other, the checkpoint's grains and the walls, as listed grains
+      // are checked after settling
+      if (!around.empty())
+        check_initial_overlaps(s.path.string(), s.max_initial_overlap, bed, s.walls,
+                               first_with_bed, s.box);
       std::mt19937_64 rng(s.bed.seed);
       const std::vector<double> radii = draw_radii(s.bed.size, s.bed.count, rng);
       place_grains(radii, s.bed.region, s.bed.gap, s.materials[s.bed.material].density,
                    s.bed.material, static_cast<std::int64_t>(bed.size()), rng, bed, s.path.string(),
-                   "grains.bed.region", around);
+                   "grains.bed.region", around, s.box);
       sort_spatially(bed, d.skin);  // placed in lattice order: settle in memory order
       SimulationSettings st = settings_for(s, d, threads);
       if (s.bed.settle_gravity) st.gravity = *s.bed.settle_gravity;
@@ -509,15 +522,19 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
       have_start = true;
       for (auto& v : grains.velocity) v.setZero();
       for (auto& w : grains.spin) w.setZero();
+      for (auto& im : grains.image) im.setZero();  // the run counts its own periods
       start.particles = grains;
-      if (!s.bed.save.empty()) {
+      // (a bed filled over a checkpoint's grains holds them too, which its key does not say:
+      // not cached)
+      if (!s.bed.save.empty() && s.grains_checkpoint.empty()) {
         std::filesystem::create_directories(std::filesystem::absolute(s.bed.save).parent_path());
         write_checkpoint(s.bed.save, start);
       }
     }
-    // settled grains come to rest exactly; the run starts from there
+    // settled grains come to rest exactly; the run starts from there, counting its own periods
     for (auto& v : grains.velocity) v.setZero();
     for (auto& w : grains.spin) w.setZero();
+    for (auto& im : grains.image) im.setZero();
   }
   // Checkpoint and settled bed grains are not checked against each other; file and listed
   // grains are checked against everything.

@@ -319,6 +319,8 @@ add_test(NAME cli.periodic_flight_unwrapped
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/periodic_flight.sh $<TARGET_FILE:regolith>
                  ${BASE} ${CMAKE_CURRENT_BINARY_DIR}/out_periodic_flight)
 set_tests_properties(cli.periodic_flight_unwrapped PROPERTIES LABELS "cli")
+# a grain the bed settles around is checked before the bed is placed, as listed grains after
+regolith_input_error(with_bed_grain_overlaps_floor "intruder_bed\\.toml: key 'grains': grain 0 overlaps wall 'floor' by 0\\.001 m at the start" run ${CMAKE_CURRENT_SOURCE_DIR}/intruder_bed.toml --out ${CMAKE_CURRENT_BINARY_DIR}/out_with_bed_overlap --set "grains.list.0.position=[0.0,0.0,0.005]")
 add_test(NAME cli.intruder_bed_and_fixed_grains
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/intruder_bed.sh $<TARGET_FILE:regolith>
                  ${CMAKE_CURRENT_SOURCE_DIR}/intruder_bed.toml
