@@ -60,7 +60,7 @@ int command_export_bed(const ExportOptions& o) {
   grains.permute(by_id);
   const fs::path out = fs::absolute(o.out);
   fs::create_directories(out.parent_path());
-  write_grain_file(o.out, grains, names);
+  write_grain_file(o.out, grains, names, s.box);
   std::cout << "wrote " << grains.size() << " grains (" << from << ") to " << o.out << "\n";
   return 0;
 }

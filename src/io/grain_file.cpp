@@ -499,12 +499,21 @@ void write_csv(std::ostream& f, const Particles& p, const std::vector<std::strin
   }
 }
 
-void write_lammps(std::ostream& f, const Particles& p, const std::vector<std::string>& names) {
-  Vec3 lo = p.position[0], hi = p.position[0];
+void write_lammps(std::ostream& f, const Particles& p, const std::vector<std::string>& names,
+                  const PeriodicBox& box) {
+  std::vector<Vec3> x = p.position;  // wrapped into a periodic box (a grain may stand outside it
+  Image ignored;                     // by half a skin between the run's rebuilds)
+  for (Vec3& xi : x) box.wrap(xi, ignored);
+  Vec3 lo = x[0], hi = x[0];
   for (std::size_t i = 0; i < p.size(); ++i) {
-    lo = lo.cwiseMin(p.position[i] - Vec3::Constant(p.radius[i]));
-    hi = hi.cwiseMax(p.position[i] + Vec3::Constant(p.radius[i]));
+    lo = lo.cwiseMin(x[i] - Vec3::Constant(p.radius[i]));
+    hi = hi.cwiseMax(x[i] + Vec3::Constant(p.radius[i]));
   }
+  for (int a = 0; a < 3; ++a)
+    if (box.periodic[a]) {
+      lo[a] = box.lo[a];
+      hi[a] = box.hi[a];
+    }
   char buf[512];
   f << "LAMMPS data file written by regolith " << REGOLITH_VERSION << ": " << p.size()
     << " grains, atom_style sphere, units = si\n\n";
@@ -514,15 +523,18 @@ void write_lammps(std::ostream& f, const Particles& p, const std::vector<std::st
   f << "\n\n";
   for (int k = 0; k < 3; ++k) {
     static const char* axes[] = {"xlo xhi", "ylo yhi", "zlo zhi"};
+    if (box.periodic[k])
+      f << "# periodic along "
+        << "xyz"[k] << ": the bounds below are the box's\n";
     std::snprintf(buf, sizeof buf, "%.17g %.17g %s\n", lo[k], hi[k], axes[k]);
     f << buf;
   }
   f << "\nAtoms # sphere\n\n";
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec3& x = p.position[i];
+    const Vec3& xi = x[i];
     std::snprintf(buf, sizeof buf, "%lld %d %.17g %.17g %.17g %.17g %.17g\n",
                   static_cast<long long>(p.id[i]) + 1, int(p.material[i]) + 1, 2 * p.radius[i],
-                  density_for(p.mass[i], p.radius[i]), x.x(), x.y(), x.z());
+                  density_for(p.mass[i], p.radius[i]), xi.x(), xi.y(), xi.z());
     f << buf;
   }
   f << "\nVelocities\n\n";
@@ -557,7 +569,7 @@ GrainFile read_grain_file(const fs::path& path) {
 }
 
 void write_grain_file(const fs::path& path, const Particles& grains,
-                      const std::vector<std::string>& material_names) {
+                      const std::vector<std::string>& material_names, const PeriodicBox& box) {
   const GrainFile::Format format = format_of(path);
   if (grains.size() == 0) fail(path, "no grains to write");
   for (std::size_t i = 0; i < grains.size(); ++i)
@@ -572,7 +584,7 @@ void write_grain_file(const fs::path& path, const Particles& grains,
     if (format == GrainFile::Format::kCsv)
       write_csv(f, grains, material_names);
     else
-      write_lammps(f, grains, material_names);
+      write_lammps(f, grains, material_names, box);
     f.close();
     if (!f) throw std::runtime_error("cannot write " + tmp.string());
   }

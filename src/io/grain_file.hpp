@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "../core/types.hpp"
+#include "../granular/pair_geometry.hpp"
 #include "../granular/particles.hpp"
 
 namespace regolith {
@@ -52,8 +53,10 @@ void check_grain_file_name(const std::filesystem::path& path);
 // pi r^3 gives back the grain's mass exactly. CSV: the material by name
 // (`material_names[grains.material[i]]`), ids as in `grains.id`. LAMMPS: atom type = material
 // number + 1, atom-ID = id + 1 (LAMMPS ids start at 1), the type names in a header comment, the
-// box the grains' extent. The file is written to PATH.tmp and renamed.
+// box the grains' extent, or along the axes of a periodic `box` its bounds, with the grains
+// wrapped into it (image flags 0; a comment names the periodic axes for LAMMPS' `boundary`).
+// The file is written to PATH.tmp and renamed.
 void write_grain_file(const std::filesystem::path& path, const Particles& grains,
-                      const std::vector<std::string>& material_names);
+                      const std::vector<std::string>& material_names, const PeriodicBox& box = {});
 
 }  // namespace regolith

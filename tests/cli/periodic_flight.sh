@@ -5,7 +5,9 @@
 # < the 1 mm gap to the floor; the ball leaves the upper grain behind), so the ball's unwrapped
 # x is v t: 1 cm at the end, after one crossing of the face x = 5 mm. The time series carries the
 # unwrapped centre (grain_position/ball, 1e-12 m), the last snapshot the wrapped one, x = 0, and
-# the image counter (1, 0, 0); a run without [periodic] writes no /snapshots/image.
+# the image counter (1, 0, 0); a run without [periodic] writes no /snapshots/image. Exported as a
+# LAMMPS data file, the periodic axis has the box's bounds (-0.005 0.005 xlo xhi), and regolith
+# reads the file back.
 set -eu
 bin=$1; base=$2; out=$3
 rm -rf "$out" "$out.open"
@@ -36,3 +38,10 @@ with h5py.File(sys.argv[2], "r") as f:
     assert "image" not in f["snapshots"], "an open run wrote /snapshots/image"
 print(f"ok: unwrapped x = v t within {err:.1e} m; wrapped x = {xw:.1e} m, image (1, 0, 0)")
 PY
+"$bin" export-bed "$base" "$out/bed.data" --set 'periodic.x=[-0.005,0.005]' > /dev/null
+grep -q '^-0.0050000000000000001 0.0050000000000000001 xlo xhi$' "$out/bed.data" ||
+  { head -12 "$out/bed.data"; echo "periodic_flight.sh: the data file's x bounds are not the box's"; exit 1; }
+"$bin" validate "$base" --set 'periodic.x=[-0.005,0.005]' --set grains.list=[] \
+  --set grains.file="$out/bed.data" --set grains.file_material=glass > /dev/null ||
+  { echo "periodic_flight.sh: the exported file does not read back"; exit 1; }
+echo "ok: the data file carries the periodic box"
