@@ -36,6 +36,14 @@ struct Particles {
   // `mass` stays that of its volume (what a kinetic-energy or weight sum reads, times v = 0).
   // It feels no walls and no other fixed grain; a grain against it sees an immovable sphere.
   bool fixed(std::size_t i) const { return inv_mass[i] == 0; }
+  // Moves every grain into a periodic box, counting the periods crossed in `image`; true if a
+  // grain moved (PeriodicBox::wrap).
+  bool wrap_into(const PeriodicBox& box) {
+    if (!box.any()) return false;
+    bool moved = false;
+    for (std::size_t i = 0; i < size(); ++i) moved = box.wrap(position[i], image[i]) || moved;
+    return moved;
+  }
   void fix(std::size_t i) {
     velocity[i].setZero();
     spin[i].setZero();

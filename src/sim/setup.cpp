@@ -365,10 +365,14 @@ void check_sensor_rates(const Scenario& s, double dt) {
 
 Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
   Setup out;
-  out.timestep = derive_timestep(timestep_inputs(s), grain_masses(s));  // (the masses freed here)
+  {
+    // every grain's radius and mass (checkpoint, bed, file, list), freed at the end of this scope
+    const Particles masses = grain_masses(s);
+    out.timestep = derive_timestep(timestep_inputs(s), masses);
+    check_periodic_box(s, masses.radius, out.timestep.skin);  // before a bed settles
+  }
   const DerivedTimestep& d = out.timestep;
   check_sensor_rates(s, d.dt);
-  if (s.box.any()) check_periodic_box(s, grain_masses(s).radius, d.skin);  // before settling
 
   Particles grains;
   CheckpointState start;
@@ -423,8 +427,8 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
       // those grains against each other, the checkpoint's grains and the walls, as listed grains
       // are checked after settling
       if (!around.empty())
-        check_initial_overlaps(s.path.string(), s.max_initial_overlap, bed, s.walls,
-                               first_with_bed, s.box);
+        check_initial_overlaps(s.path.string(), s.max_initial_overlap, bed, s.walls, first_with_bed,
+                               s.box);
       std::mt19937_64 rng(s.bed.seed);
       const std::vector<double> radii = draw_radii(s.bed.size, s.bed.count, rng);
       place_grains(radii, s.bed.region, s.bed.gap, s.materials[s.bed.material].density,
@@ -559,8 +563,7 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
   if (s.fixed_below)
     for (std::size_t i = 0; i < grains.size(); ++i)
       if (grains.position[i].z() < *s.fixed_below) grains.fix(i);
-  check_periodic_box(s, grains.radius, d.skin);
-  for (std::size_t i = 0; i < grains.size(); ++i) s.box.wrap(grains.position[i], grains.image[i]);
+  grains.wrap_into(s.box);
   check_initial_overlaps(s.path.string(), s.max_initial_overlap, grains, s.walls, unchecked, s.box);
   // every grain in the memory order of the neighbour list (bed, file and listed grains alike;
   // grains mix while settling), the bed's springs with them

@@ -93,7 +93,7 @@ void Simulation::attach_bodies(std::unique_ptr<RigidBodies> bodies) {
 
 void Simulation::initialize() {
   move_walls();
-  wrap_grains();
+  grains.wrap_into(settings_.box);
   neighbours_.rebuild(grains, settings_.threads);
   rebuild_wall_and_group_lists();
   rebuild_mesh_lists(grains, walls, settings_.skin, mesh_lists_, settings_.threads);
@@ -244,7 +244,7 @@ void Simulation::update_lists(double max_displacement) {
   if (2.0 * max_displacement > skin || settings_.rebuild_every_step) {
     // a grain wrapped across a periodic face jumped by a period: the wall and mesh lists, built
     // on positions, follow it
-    if (wrap_grains()) wall_move = 2 * skin;
+    if (grains.wrap_into(settings_.box)) wall_move = 2 * skin;
     neighbours_.rebuild(grains, settings_.threads);
     wall_list_drift_ += max_displacement;
     max_displacement = 0;
@@ -256,14 +256,6 @@ void Simulation::update_lists(double max_displacement) {
   wall_list_drift_ = max_displacement;
   last_rebuild_time_ = time_;
   mark_body_poses();
-}
-
-bool Simulation::wrap_grains() {
-  if (!settings_.box.any()) return false;
-  bool moved = false;
-  for (std::size_t i = 0; i < grains.size(); ++i)
-    moved = settings_.box.wrap(grains.position[i], grains.image[i]) || moved;
-  return moved;
 }
 
 // The forces from scratch (at the start and after a restore): gravity, then the passes.

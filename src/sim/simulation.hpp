@@ -131,7 +131,6 @@ class Simulation {
   void kick(double half_dt);
   void move_walls();
   void update_lists(double max_displacement);
-  bool wrap_grains();  // into the periodic box, counting images; true if a grain moved
   void pair_contacts();
   void wall_contacts(bool meshes);
   void sum_body_forces();
