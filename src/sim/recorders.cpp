@@ -55,6 +55,11 @@ Vec3 contact_force(const Simulation& sim, std::size_t i) {
   return p.force[i] - p.mass[i] * sim.settings().gravity;
 }
 
+// m: the centre of the grain in slot i, unwrapped across the faces of a periodic box.
+Vec3 unwrapped_position(const Simulation& sim, std::size_t i) {
+  return sim.settings().box.unwrapped(sim.grains.position[i], sim.grains.image[i]);
+}
+
 template <class T>
 constexpr NumberType number_type_of() {
   static_assert(std::is_same_v<T, std::int64_t> || std::is_same_v<T, std::uint16_t> ||
@@ -237,8 +242,7 @@ std::vector<Recorder> make_registry() {
       row("grain_position", "m", kVector, S::kNamedGrain,
           "centre of the grain (unwrapped across periodic faces)",
           [](Ctx c, std::size_t k) -> Sampled {
-            const std::size_t i = c.named_slot(k);
-            return c.sim.settings().box.unwrapped(c.sim.grains.position[i], c.sim.grains.image[i]);
+            return unwrapped_position(c.sim, c.named_slot(k));
           }),
       row("grain_velocity", "m/s", kVector, S::kNamedGrain, "velocity of the grain",
           [](Ctx c, std::size_t k) -> Sampled { return c.sim.grains.velocity[c.named_slot(k)]; }),
@@ -253,10 +257,7 @@ std::vector<Recorder> make_registry() {
           [](Ctx c, std::size_t k) -> Sampled { return penetration(c.sim, c.probes[k]); }),
       row("probe_position", "m", kVector, S::kGrainProbe,
           "centre of the grain (unwrapped across periodic faces)",
-          [](Ctx c, std::size_t k) -> Sampled {
-            const std::size_t i = c.slot(k);
-            return c.sim.settings().box.unwrapped(c.sim.grains.position[i], c.sim.grains.image[i]);
-          }),
+          [](Ctx c, std::size_t k) -> Sampled { return unwrapped_position(c.sim, c.slot(k)); }),
       row("probe_velocity", "m/s", kVector, S::kGrainProbe, "velocity of the grain",
           [](Ctx c, std::size_t k) -> Sampled { return c.sim.grains.velocity[c.slot(k)]; }),
       row("probe_contact_force", "N", kVector, S::kGrainProbe,
