@@ -176,13 +176,7 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
   std::uniform_real_distribution<double> u(-1.0, 1.0);
 
   Vec3 lo, hi;
-  if (region.kind == BedRegion::Kind::kBox) {
-    lo = region.lo;
-    hi = region.hi;
-  } else {
-    lo = region.base_center - Vec3(region.radius, region.radius, 0);
-    hi = region.base_center + Vec3(region.radius, region.radius, region.height);
-  }
+  region.bounds(lo, hi);
   if (region.lattice == BedRegion::Lattice::kRandom) {
     Room room{lo, hi, region.kind == BedRegion::Kind::kCylinder, region.base_center, region.radius};
     std::vector<Vec3> at;

@@ -39,6 +39,17 @@ struct BedRegion {
   Vec3 base_center = Vec3::Zero();            // m, cylinder: centre of the bottom
   double radius = 0;                          // m, cylinder
   double height = 0;                          // m, cylinder: height available for filling
+
+  // m: the corners of the box that holds the region (a cylinder's bounding box)
+  void bounds(Vec3& box_lo, Vec3& box_hi) const {
+    if (kind == Kind::kBox) {
+      box_lo = lo;
+      box_hi = hi;
+    } else {
+      box_lo = base_center - Vec3(radius, radius, 0);
+      box_hi = base_center + Vec3(radius, radius, height);
+    }
+  }
 };
 
 // Draws `count` radii (m).
@@ -52,11 +63,11 @@ struct PlacedGrain {
 
 // Places grains of the given radii in the region so that no two overlap, nor any of them the
 // `around` grains (through the faces of a periodic `box` too: lattice sites keep half a spacing
-// from the region's sides along a periodic axis, so jittered grains cannot meet across a face). On a lattice (cubic or
-// face-centred cubic, filled from the bottom up), nearest sites are the largest diameter times
-// (1 + gap) apart and each grain is jittered within its free play. Random: one by one, largest
-// first, each at a uniformly random point of the bottom part of the region (the height that
-// holds the grains at a packing fraction of kRandomFill, grown when a grain finds no room)
+// from the region's sides along a periodic axis, so jittered grains cannot meet across a face). On
+// a lattice (cubic or face-centred cubic, filled from the bottom up), nearest sites are the largest
+// diameter times (1 + gap) apart and each grain is jittered within its free play. Random: one by
+// one, largest first, each at a uniformly random point of the bottom part of the region (the height
+// that holds the grains at a packing fraction of kRandomFill, grown when a grain finds no room)
 // clear of every other by gap x the sum of the two radii. Throws InputError if the region
 // cannot hold them (names `region_key`).
 void place_grains(const std::vector<double>& radii, const BedRegion& region, double gap,

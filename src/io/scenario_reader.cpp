@@ -1416,10 +1416,8 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
       bed.size = read_size(b.table("size"));
       bed.region = read_region(b.table("region"));
       {  // a region across a periodic face would place grains over their own images
-        const BedRegion& r = bed.region;
-        const bool box = r.kind == BedRegion::Kind::kBox;
-        const Vec3 lo = box ? r.lo : r.base_center - Vec3(r.radius, r.radius, 0);
-        const Vec3 hi = box ? r.hi : r.base_center + Vec3(r.radius, r.radius, r.height);
+        Vec3 lo, hi;
+        bed.region.bounds(lo, hi);
         for (int a = 0; a < 3; ++a)
           b.require(
               !s.box.periodic[a] || (lo[a] >= s.box.lo[a] - 1e-12 && hi[a] <= s.box.hi[a] + 1e-12),
