@@ -122,6 +122,18 @@ INSTANTIATE_TEST_SUITE_P(Boxes, PeriodicList,
                                            ListCase{{true, true, true}, 0.046, true, 2},
                                            ListCase{{false, true, true}, 0.033, true, 1}));
 
+// A simulation of these grains and walls, one material, the linear spring with tangential history
+// and the sds rolling spring (k_n in N/m), initialized.
+std::unique_ptr<Simulation> started(Particles p, std::vector<Wall> walls, const Material& m,
+                                    double k_n, const SimulationSettings& st) {
+  auto sim = std::make_unique<Simulation>(
+      std::move(p), std::move(walls), std::vector<Material>{m},
+      testing::contact(k_n, TangentialModel::kLinearHistory, RollingModel::kSds),
+      std::vector<MaterialPairOverride>{}, st);
+  sim->initialize();
+  return sim;
+}
+
 // ---- a pair across a face --------------------------------------------------------------------
 
 std::unique_ptr<Simulation> pair_sim(const Vec3& xa, const Vec3& xb, const Vec3& va, const Vec3& vb,
@@ -131,12 +143,7 @@ std::unique_ptr<Simulation> pair_sim(const Vec3& xa, const Vec3& xb, const Vec3&
   p.add(1, xb, vb, Vec3(1, 0, 0), 1e-3, 2500, 0);
   SimulationSettings st = testing::settings(2e-7, Vec3::Zero(), 2e-4);
   st.box = box;
-  auto sim = std::make_unique<Simulation>(
-      std::move(p), std::vector<Wall>{}, std::vector<Material>{testing::material(0.5, 0.5, 0.5)},
-      testing::contact(1e4, TangentialModel::kLinearHistory, RollingModel::kSds),
-      std::vector<MaterialPairOverride>{}, st);
-  sim->initialize();
-  return sim;
+  return started(std::move(p), std::vector<Wall>{}, testing::material(0.5, 0.5, 0.5), 1e4, st);
 }
 
 TEST(Periodic, APairAcrossAFaceFeelsTheForceOfTheSamePairInsideTheBox) {
@@ -178,13 +185,8 @@ std::unique_ptr<Simulation> sliders(bool periodic, int threads = 1) {
   p.add(1, Vec3(0.0085, 0.0095, 3e-3 - 3e-8), Vec3(0.3, 0.1, 0), Vec3::Zero(), 1e-3, 2500, 0);
   SimulationSettings st = testing::settings(2e-7, Vec3(0, 0, -9.81), 2e-4, threads);
   if (periodic) st.box = box_of(true, true, false, Vec3::Zero(), Vec3(0.01, 0.01, 0));
-  auto sim = std::make_unique<Simulation>(
-      std::move(p), std::vector<Wall>{testing::floor_plane()},
-      std::vector<Material>{testing::material(0.5, 0.5, 0.5, 0.05)},
-      testing::contact(1e4, TangentialModel::kLinearHistory, RollingModel::kSds),
-      std::vector<MaterialPairOverride>{}, st);
-  sim->initialize();
-  return sim;
+  return started(std::move(p), std::vector<Wall>{testing::floor_plane()},
+                 testing::material(0.5, 0.5, 0.5, 0.05), 1e4, st);
 }
 
 TEST(Periodic, GrainsCrossingAFaceKeepTheirMomentumAndContactHistory) {
@@ -248,13 +250,8 @@ std::unique_ptr<Simulation> tiled_bed(int tiles, const Particles& cell, double L
       }
   SimulationSettings st = testing::settings(1e-5, Vec3(0, 0, -9.81), 2e-4, threads);
   st.box = box_of(true, true, false, Vec3::Zero(), Vec3(tiles * L, tiles * L, 0));
-  auto sim = std::make_unique<Simulation>(
-      std::move(p), std::vector<Wall>{testing::floor_plane()},
-      std::vector<Material>{testing::material(0.5, 0.5, 0.5, 0.1)},
-      testing::contact(2e3, TangentialModel::kLinearHistory, RollingModel::kSds),
-      std::vector<MaterialPairOverride>{}, st);
-  sim->initialize();
-  return sim;
+  return started(std::move(p), std::vector<Wall>{testing::floor_plane()},
+                 testing::material(0.5, 0.5, 0.5, 0.1), 2e3, st);
 }
 
 Particles bed_cell(double L, double speed) {
