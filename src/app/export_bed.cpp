@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "app/progress.hpp"
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
@@ -19,7 +20,9 @@
 
 namespace regolith {
 
-int command_export_bed(const ExportOptions& o) {
+namespace {
+
+int export_bed(const ExportOptions& o) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::is_directory(o.out, ec))
@@ -45,6 +48,10 @@ int command_export_bed(const ExportOptions& o) {
     BedProgress settle_line(s.bed.settle_time_max, s.bed.count);
     const Setup setup =
         build_setup(s, threads, [&](double t, long long step, double ke, double thr) {
+          if (const int signal = interrupt_signal()) {
+            settle_line.finish();
+            throw Interrupted{signal, {}};
+          }
           settle_line.update(t, step, ke, thr);
         });
     settle_line.finish();
@@ -63,6 +70,18 @@ int command_export_bed(const ExportOptions& o) {
   write_grain_file(o.out, grains, names, s.box);
   std::cout << "wrote " << grains.size() << " grains (" << from << ") to " << o.out << "\n";
   return 0;
+}
+
+}  // namespace
+
+int command_export_bed(const ExportOptions& o) {
+  const InterruptHandlers interrupts;  // SIGINT, SIGTERM: a settling bed is saved, then resumed
+  try {
+    return export_bed(o);
+  } catch (const Interrupted& i) {
+    report_interrupted_settling(i);
+    return 128 + i.signal;
+  }
 }
 
 }  // namespace regolith

@@ -1,6 +1,7 @@
 #include "app/interrupt.hpp"
 
 #include <csignal>
+#include <cstdio>
 
 namespace regolith {
 namespace {
@@ -48,6 +49,19 @@ int interrupt_signal() {
 
 const char* signal_name(int signal) {
   return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal";
+}
+
+void report_interrupted_settling(const Interrupted& i) {
+  if (i.saved.empty())
+    std::fprintf(stderr,
+                 "regolith: %s: stopped while the bed settled; nothing was written (a bed "
+                 "without grains.bed.save cannot be resumed)\n",
+                 signal_name(i.signal));
+  else
+    std::fprintf(stderr,
+                 "regolith: %s: stopped while the bed settled; its state is saved in %s and the "
+                 "same command goes on from there\n",
+                 signal_name(i.signal), i.saved.c_str());
 }
 
 }  // namespace regolith

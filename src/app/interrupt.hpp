@@ -3,6 +3,8 @@
 // step, writes its checkpoint and closes its files (README, "Interrupting and resuming").
 #pragma once
 
+#include "core/error.hpp"  // Interrupted
+
 namespace regolith {
 
 // Installs the handlers for SIGINT and SIGTERM while it lives and puts the previous ones back
@@ -22,9 +24,8 @@ int interrupt_signal();
 // "SIGINT" or "SIGTERM".
 const char* signal_name(int signal);
 
-// Thrown where a run cannot stop at a step boundary of its own (while the bed settles).
-struct Interrupted {
-  int signal;
-};
+// The message of a command stopped while its bed settled: where the settling was saved and that
+// the same command goes on from there, or that nothing was saved (a bed without grains.bed.save).
+void report_interrupted_settling(const Interrupted& i);
 
 }  // namespace regolith

@@ -307,7 +307,7 @@ int run_scenario(const RunOptions& o) {
   Setup setup = build_setup(s, threads, [&](double t, long long step, double ke, double thr) {
     if (const int signal = interrupt_signal()) {
       settle_line.finish();
-      throw Interrupted{signal};
+      throw Interrupted{signal, {}};
     }
     settle_line.update(t, step, ke, thr);
   });
@@ -552,9 +552,7 @@ int command_run(const RunOptions& o) {
   try {
     return run_scenario(o);
   } catch (const Interrupted& i) {
-    std::cerr << "regolith: " << signal_name(i.signal)
-              << ": stopped while the bed settled; nothing was written (the settled bed is "
-                 "saved only once it is at rest)\n";
+    report_interrupted_settling(i);
     return 128 + i.signal;
   }
 }

@@ -34,4 +34,12 @@ class InstabilityError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Thrown where a run cannot stop at a step boundary of its own (while the bed settles), after
+// a SIGINT or SIGTERM (app/interrupt.hpp). `saved`: where the settling bed's state went, so
+// that the same command resumes it (empty: nothing was saved).
+struct Interrupted {
+  int signal;
+  std::string saved;
+};
+
 }  // namespace regolith

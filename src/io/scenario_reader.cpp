@@ -1434,6 +1434,8 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
         TableReader st = b.table("settle");
         bed.settle_time_max = st.number("time_max", bed.settle_time_max);
         st.require(bed.settle_time_max > 0, "time_max", "must be > 0 (s)");
+        bed.relax_time_max = st.number("relax_time_max", bed.settle_time_max);
+        st.require(bed.relax_time_max > 0, "relax_time_max", "must be > 0 (s)");
         bed.settle_ke_per_grain = st.number("ke_per_grain", bed.settle_ke_per_grain);
         st.require(bed.settle_ke_per_grain >= 0, "ke_per_grain", "must be >= 0 (J)");
         if (st.has("gravity")) bed.settle_gravity = st.vec3("gravity");

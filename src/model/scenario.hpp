@@ -43,6 +43,7 @@ struct BedSpec {
   BedRegion region;
   double gap = 0.05;                   // lattice spacing = largest diameter * (1 + gap)
   double settle_time_max = 2.0;        // s
+  double relax_time_max = 0;           // s of relaxation on the run's spring; 0 = settle_time_max
   double settle_ke_per_grain = 0;      // J; 0 = 1e-4 m g r of a mean grain (speeds ~ 1 cm/s)
   std::optional<Vec3> settle_gravity;  // m/s^2, default: the scenario's gravity
   // Settling may use another spring (k_n * factor) with the step scaled by 1/sqrt(factor), so

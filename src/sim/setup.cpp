@@ -1,6 +1,7 @@
 #include "sim/setup.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -59,6 +60,107 @@ double horizontal_area(const BedRegion& r) {
   return (r.hi.x() - r.lo.x()) * (r.hi.y() - r.lo.y());
 }
 
+// Settling a large bed takes hours (the thesis' 150,000 grains: ~1.5 h on 2 cores). While a bed
+// settles for grains.bed.save, its state is saved now and then beside that file, as
+// NAME.settling.h5, so that a settling cut short (Ctrl-C, a batch system's kill, a crash, the
+// end of a working session) goes on from there when the same scenario is run again. The file's
+// scenario text is the bed's fingerprint and then one line saying where the settling stood.
+struct SettlingMark {
+  bool relaxing = false;         // false: settling on the softer spring; true: relaxing
+  double fall = 0;               // s, free-fall time through the placed column (settling's minimum)
+  double settled_time = 0;       // s, simulated settling time (once relaxing)
+  double relax_t0 = 0;           // s, the relaxation's start time
+  std::int64_t relax_step0 = 0;  // its first step
+};
+
+constexpr const char* kSettlingLine = "\n# settling in progress:";
+
+class SettlingFile {
+ public:
+  SettlingFile(const Scenario& s, std::string fingerprint)
+      : fingerprint_(std::move(fingerprint)), interval_(s.output.checkpoint_wall_interval) {
+    if (s.bed.save.empty() || !s.grains_checkpoint.empty()) return;  // a bed that is not cached
+    const std::filesystem::path save(s.bed.save);
+    path_ = save.parent_path() / (save.stem().string() + ".settling.h5");
+    last_ = std::chrono::steady_clock::now();
+  }
+  const std::filesystem::path& path() const { return path_; }
+
+  // The saved state of this bed's settling, or false (none, another bed's, unreadable).
+  bool load(CheckpointState& state, SettlingMark& mark) const {
+    std::error_code ec;
+    if (path_.empty() || !std::filesystem::exists(path_, ec)) return false;
+    CheckpointState c;
+    try {
+      c = read_checkpoint(path_);
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "note: %s is not used (%s); settling the bed from the start\n",
+                   path_.string().c_str(), e.what());
+      return false;
+    }
+    const std::string head = fingerprint_ + kSettlingLine;
+    if (c.scenario_toml.compare(0, head.size(), head) != 0) {
+      std::fprintf(stderr,
+                   "note: %s holds the settling of another bed (the scenario's bed inputs "
+                   "changed); settling this one from the start\n",
+                   path_.string().c_str());
+      return false;
+    }
+    std::istringstream in(c.scenario_toml.substr(head.size()));
+    std::string phase;
+    in >> phase >> mark.fall >> mark.settled_time >> mark.relax_t0 >> mark.relax_step0;
+    if (!in || (phase != "settling" && phase != "relaxing")) return false;
+    mark.relaxing = phase == "relaxing";
+    state = std::move(c);
+    std::fprintf(stderr, "regolith: resuming the bed's %s from %s at t = %g s (step %lld)\n",
+                 mark.relaxing ? "relaxation" : "settling", path_.string().c_str(), state.time,
+                 static_cast<long long>(state.step));
+    return true;
+  }
+
+  // Saves `sim` when checkpoint_wall_interval of wall-clock time has gone by since the last save
+  // (or the start), or at once with `now`. Written as a checkpoint is: never half a file.
+  void save(const Simulation& sim, const SettlingMark& mark, bool now) {
+    if (path_.empty()) return;
+    const auto t = std::chrono::steady_clock::now();
+    if (!now && (interval_ <= 0 || std::chrono::duration<double>(t - last_).count() < interval_))
+      return;
+    std::ostringstream m;
+    m.precision(17);
+    m << fingerprint_ << kSettlingLine << ' ' << (mark.relaxing ? "relaxing" : "settling") << ' '
+      << mark.fall << ' ' << mark.settled_time << ' ' << mark.relax_t0 << ' ' << mark.relax_step0
+      << "\n";
+    std::filesystem::create_directories(std::filesystem::absolute(path_).parent_path());
+    write_checkpoint(path_, sim.checkpoint(m.str()));
+    last_ = t;
+  }
+
+  void remove() const {
+    std::error_code ec;
+    if (!path_.empty()) std::filesystem::remove(path_, ec);
+  }
+
+ private:
+  std::string fingerprint_;
+  double interval_;
+  std::filesystem::path path_;  // empty: the bed is not saved, nor its settling
+  std::chrono::steady_clock::time_point last_;
+};
+
+// Runs `step_and_check` (one step and its bookkeeping); on an interrupt saves the settling first,
+// so that the same command resumes it, and says where in the Interrupted it throws on.
+template <typename F>
+void save_on_interrupt(SettlingFile& file, const Simulation& sim, const SettlingMark& mark,
+                       F&& step_and_check) {
+  try {
+    step_and_check();
+  } catch (Interrupted& i) {
+    file.save(sim, mark, true);
+    i.saved = file.path().string();
+    throw;
+  }
+}
+
 // The fraction of the bed's weight by which the walls' force along gravity may differ from it
 // when relax_bed stops.
 constexpr double kRelaxForceTolerance = 0.02;
@@ -70,10 +172,12 @@ constexpr double kRelaxForceTolerance = 0.02;
 // until `time_max` of simulated relaxation. On the softer spring the overlaps that carry the weight
 // are 1 / factor times the run's, so without this the run's first step would push the bed up with
 // ~1 / factor times its weight (the main job: 23x).
+// `mark` says whether `bed` is a settled bed (not relaxing yet) or a relaxation resumed from its
+// settling file.
 BedRelaxation relax_bed(CheckpointState& bed, const std::vector<Wall>& still, const Scenario& s,
                         const DerivedTimestep& d, const SimulationSettings& settle_settings,
                         double settling_gravity, double ke_target, double time_max,
-                        const SettleProgress& progress) {
+                        const SettleProgress& progress, SettlingFile& file, SettlingMark mark) {
   SimulationSettings st = settle_settings;
   st.dt = d.dt;
   // The run starts its grain-wall contacts afresh (build_setup drops the wall lists), without
@@ -107,8 +211,14 @@ BedRelaxation relax_bed(CheckpointState& bed, const std::vector<Wall>& still, co
   // without gravity the walls must carry nothing: to 2% of the weight under the settling gravity
   const double tolerance = kRelaxForceTolerance * mass * (g > 0 ? g : settling_gravity);
   const std::int64_t check_every = std::max<std::int64_t>(1, std::llround(1e-4 / st.dt));
-  const double t0 = relax.time();
-  const std::int64_t step0 = relax.step_index();
+  if (!mark.relaxing) {
+    mark.relaxing = true;
+    mark.settled_time = bed.time;
+    mark.relax_t0 = relax.time();
+    mark.relax_step0 = relax.step_index();
+  }
+  const double t0 = mark.relax_t0;
+  const std::int64_t step0 = mark.relax_step0;
   const std::size_t n = relax.grains.size();
   // fixed grains feel no walls and hold up the grains on them: the walls carry less than the
   // weight, by an amount not known, so only the energy is tested then
@@ -148,14 +258,17 @@ BedRelaxation relax_bed(CheckpointState& bed, const std::vector<Wall>& still, co
     }
     if ((relax.step_index() - step0) % check_every == 0) {
       r.at_rest = measure();
-      // the relaxation's own time, from 0: a caller sees the time go back and starts a new line
-      if (progress) progress(relax.time() - t0, relax.step_index(), r.ke_per_grain, ke_target);
+      save_on_interrupt(file, relax, mark, [&] {
+        // the relaxation's own time, from 0: a caller sees the time go back and starts a new line
+        if (progress) progress(relax.time() - t0, relax.step_index(), r.ke_per_grain, ke_target);
+      });
+      if (!r.at_rest) file.save(relax, mark, false);
     }
   }
   r.steps = relax.step_index() - step0;
   r.time = relax.time() - t0;
   CheckpointState relaxed = relax.checkpoint(bed.scenario_toml);
-  relaxed.time = bed.time;  // settling time, for the record
+  relaxed.time = mark.settled_time;  // settling time, for the record
   bed = std::move(relaxed);
   return r;
 }
@@ -412,29 +525,44 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
       }
     }
     if (!cached) {
-      Particles bed = grains;
-      // listed grains with_bed first, so the bed fills around them (an intruder at the bottom)
-      std::vector<PlacedGrain> around;
-      const std::size_t first_with_bed = bed.size();
-      for (const GrainSpec& g : s.grains) {
-        if (!g.with_bed) continue;
-        bed.add(static_cast<std::int64_t>(bed.size()), g.position, g.velocity, g.spin, g.radius,
-                density_of(s, g), g.material);
-        s.box.wrap(bed.position.back(), bed.image.back());
-        if (g.fixed) bed.fix(bed.size() - 1);
-        around.push_back({bed.position.back(), g.radius});
+      SettlingFile file(s, fingerprint);
+      CheckpointState resumed;
+      SettlingMark mark;
+      const bool resume = file.load(resumed, mark);
+      Particles bed = resume ? resumed.particles : grains;
+      if (!resume) {
+        // listed grains with_bed first, so the bed fills around them (an intruder at the bottom)
+        std::vector<PlacedGrain> around;
+        const std::size_t first_with_bed = bed.size();
+        for (const GrainSpec& g : s.grains) {
+          if (!g.with_bed) continue;
+          bed.add(static_cast<std::int64_t>(bed.size()), g.position, g.velocity, g.spin, g.radius,
+                  density_of(s, g), g.material);
+          s.box.wrap(bed.position.back(), bed.image.back());
+          if (g.fixed) bed.fix(bed.size() - 1);
+          around.push_back({bed.position.back(), g.radius});
+        }
+        // those grains against each other, the checkpoint's grains and the walls, as listed
+        // grains are checked after settling
+        if (!around.empty())
+          check_initial_overlaps(s.path.string(), s.max_initial_overlap, bed, s.walls,
+                                 first_with_bed, s.box);
+        std::mt19937_64 rng(s.bed.seed);
+        const std::vector<double> radii = draw_radii(s.bed.size, s.bed.count, rng);
+        place_grains(radii, s.bed.region, s.bed.gap, s.materials[s.bed.material].density,
+                     s.bed.material, static_cast<std::int64_t>(bed.size()), rng, bed,
+                     s.path.string(), "grains.bed.region", around, s.box);
+        sort_spatially(bed, d.skin);  // placed in lattice order: settle in memory order
+        // settle for at least the free-fall time through the filled column before testing the
+        // energy
+        double z_lo = 1e300, z_hi = -1e300;
+        for (const Vec3& x : bed.position) {
+          z_lo = std::min(z_lo, x.z());
+          z_hi = std::max(z_hi, x.z());
+        }
+        const Vec3 g0 = s.bed.settle_gravity ? *s.bed.settle_gravity : s.gravity;
+        mark.fall = std::sqrt(2.0 * std::max(z_hi - z_lo, 0.0) / std::max(g0.norm(), 1e-12));
       }
-      // those grains against each other, the checkpoint's grains and the walls, as listed grains
-      // are checked after settling
-      if (!around.empty())
-        check_initial_overlaps(s.path.string(), s.max_initial_overlap, bed, s.walls, first_with_bed,
-                               s.box);
-      std::mt19937_64 rng(s.bed.seed);
-      const std::vector<double> radii = draw_radii(s.bed.size, s.bed.count, rng);
-      place_grains(radii, s.bed.region, s.bed.gap, s.materials[s.bed.material].density,
-                   s.bed.material, static_cast<std::int64_t>(bed.size()), rng, bed, s.path.string(),
-                   "grains.bed.region", around, s.box);
-      sort_spatially(bed, d.skin);  // placed in lattice order: settle in memory order
       SimulationSettings st = settings_for(s, d, threads);
       if (s.bed.settle_gravity) st.gravity = *s.bed.settle_gravity;
       ContactSettings soft = contact_for(s, d);
@@ -452,8 +580,6 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
         w.frame0 = w.frame;
         w.motion.kind = MotionKind::kFixed;
       }
-      Simulation settle(bed, still, s.materials, soft, s.pair_overrides, st);
-      settle.initialize();
       double mean_mass = 0, mean_r = 0;
       for (std::size_t i = 0; i < bed.size(); ++i) {
         mean_mass += bed.mass[i] / bed.size();
@@ -462,36 +588,44 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
       const double g = std::max(st.gravity.norm(), 1e-12);
       const double threshold =
           s.bed.settle_ke_per_grain > 0 ? s.bed.settle_ke_per_grain : 1e-4 * mean_mass * g * mean_r;
-      const std::int64_t check_every =
-          std::max<std::int64_t>(1, static_cast<std::int64_t>(1e-3 / st.dt));
-      double ke = 0;
-      // settle for at least the free-fall time through the filled column before testing the energy
-      double z_lo = 1e300, z_hi = -1e300;
-      for (const Vec3& x : bed.position) {
-        z_lo = std::min(z_lo, x.z());
-        z_hi = std::max(z_hi, x.z());
-      }
-      const double fall = std::sqrt(2.0 * std::max(z_hi - z_lo, 0.0) / g);
-      while (settle.time() < s.bed.settle_time_max) {
-        try {
-          settle.step();
-        } catch (const InstabilityError& e) {
-          throw InstabilityError(std::string("while settling the bed: ") + e.what() +
-                                 " Try grains.bed.settle.stiffness_factor > 1 (a stiffer spring).");
+      if (!mark.relaxing) {
+        Simulation settle(bed, still, s.materials, soft, s.pair_overrides, st);
+        if (resume)
+          settle.restore(resumed);
+        else
+          settle.initialize();
+        const std::int64_t check_every =
+            std::max<std::int64_t>(1, static_cast<std::int64_t>(1e-3 / st.dt));
+        double ke = settle.kinetic_energy() / bed.size();
+        while (settle.time() < s.bed.settle_time_max) {
+          try {
+            settle.step();
+          } catch (const InstabilityError& e) {
+            throw InstabilityError(std::string("while settling the bed: ") + e.what() +
+                                   " Try grains.bed.settle.stiffness_factor > 1 (a stiffer "
+                                   "spring).");
+          }
+          if (settle.step_index() % check_every == 0) {
+            ke = settle.kinetic_energy() / bed.size();
+            save_on_interrupt(file, settle, mark, [&] {
+              if (progress) progress(settle.time(), settle.step_index(), ke, threshold);
+            });
+            if (settle.time() > std::min(mark.fall, 0.5 * s.bed.settle_time_max) && ke < threshold)
+              break;
+            file.save(settle, mark, false);
+          }
         }
-        if (settle.step_index() % check_every == 0) {
-          ke = settle.kinetic_energy() / bed.size();
-          if (progress) progress(settle.time(), settle.step_index(), ke, threshold);
-          if (settle.time() > std::min(fall, 0.5 * s.bed.settle_time_max) && ke < threshold) break;
-        }
+        if (!(ke < threshold))
+          std::fprintf(
+              stderr,
+              "warning: the bed reached grains.bed.settle.time_max = %g s with %g J of kinetic "
+              "energy per grain, above the target %g J: it is not fully at rest\n",
+              s.bed.settle_time_max, ke, threshold);
+        start = settle.checkpoint(fingerprint);
+      } else {
+        start = std::move(resumed);
+        start.scenario_toml = fingerprint;
       }
-      if (!(ke < threshold))
-        std::fprintf(
-            stderr,
-            "warning: the bed reached grains.bed.settle.time_max = %g s with %g J of kinetic "
-            "energy per grain, above the target %g J: it is not fully at rest\n",
-            s.bed.settle_time_max, ke, threshold);
-      start = settle.checkpoint(fingerprint);
       // Relaxed under the run's gravity: a bed settled at 1 g for a run at 2e-5 m/s^2 (thesis
       // Sec. 3.5.1) would otherwise start with overlaps that carry its 1 g weight, and throw its
       // top grains up as they unload. The target energy then scales with the run's gravity (the
@@ -502,8 +636,10 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
       const double relax_threshold = s.bed.settle_ke_per_grain > 0 || g_run == 0
                                          ? threshold
                                          : 1e-4 * mean_mass * g_run * mean_r;
-      out.relaxation = relax_bed(start, still, s, d, run_gravity, g, relax_threshold,
-                                 s.bed.settle_time_max, progress);
+      const double relax_max =
+          s.bed.relax_time_max > 0 ? s.bed.relax_time_max : s.bed.settle_time_max;
+      out.relaxation = relax_bed(start, still, s, d, run_gravity, g, relax_threshold, relax_max,
+                                 progress, file, mark);
       const BedRelaxation& r = out.relaxation;
       std::fprintf(stderr,
                    "regolith: bed relaxed on the run's spring (k_n = %g N/m, dt = %g s) for %lld "
@@ -514,10 +650,10 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
       if (!r.at_rest)
         std::fprintf(stderr,
                      "warning: the bed did not come back to rest on the run's spring within "
-                     "grains.bed.settle.time_max = %g s of relaxation: it starts the run with "
-                     "%g J of kinetic energy per grain (target %g) and the walls carrying %g N "
-                     "of its %g N weight\n",
-                     s.bed.settle_time_max, r.ke_per_grain, r.ke_target, r.wall_force, r.weight);
+                     "grains.bed.settle.relax_time_max = %g s of relaxation: it starts the run "
+                     "with %g J of kinetic energy per grain (target %g) and the walls carrying "
+                     "%g N of its %g N weight\n",
+                     relax_max, r.ke_per_grain, r.ke_target, r.wall_force, r.weight);
       start.pairs.reference_position = start.particles.position;
       start.walls.clear();  // their slots are stale; the run rebuilds the wall lists
       start.meshes.clear();
@@ -534,6 +670,7 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
         std::filesystem::create_directories(std::filesystem::absolute(s.bed.save).parent_path());
         write_checkpoint(s.bed.save, start);
       }
+      file.remove();  // the bed is saved: its settling is over
     }
     // settled grains come to rest exactly; the run starts from there, counting its own periods
     for (auto& v : grains.velocity) v.setZero();

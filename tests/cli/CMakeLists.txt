@@ -245,6 +245,12 @@ foreach(sig INT TERM)
                    ${CMAKE_CURRENT_BINARY_DIR}/out_interrupt_${sig} ${sig} ${rc})
   set_tests_properties(cli.interrupt_sig${sig} PROPERTIES LABELS "cli" TIMEOUT 120)
 endforeach()
+# SIGINT while the bed settles: the settling is saved beside grains.bed.save and resumed
+add_test(NAME cli.interrupt_while_settling_then_resume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_settling.sh $<TARGET_FILE:regolith>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/intruder_bed.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/out_interrupt_settling)
+set_tests_properties(cli.interrupt_while_settling_then_resume PROPERTIES LABELS "cli" TIMEOUT 180)
 add_test(NAME cli.kill_9_then_resume_in_the_same_file
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_and_resume.sh $<TARGET_FILE:regolith>
                  ${CMAKE_CURRENT_SOURCE_DIR}/long_run.toml ${CMAKE_CURRENT_BINARY_DIR}/out_kill_9)

@@ -1,0 +1,196 @@
+// A bed settling for grains.bed.save is saved beside it as NAME.settling.h5, now and then and when
+// the command is interrupted, and the same scenario run again goes on from there
+// (docs/scenarios.md "Settling the bed and the saved-bed cache"): the bed it ends with is the one
+// an uninterrupted settling gives, bit for bit, whether it was cut short while settling on the
+// softer spring or while relaxing on the run's, by a signal or by a crash.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "../support/scenario_file.hpp"
+#include "core/error.hpp"
+#include "io/scenario_reader.hpp"
+#include "sim/checkpoint_state.hpp"
+#include "sim/setup.hpp"
+
+namespace regolith {
+namespace {
+
+namespace fs = std::filesystem;
+
+// 300 glass beads of 1 mm settled on k_n x 0.04, then relaxed (tests/unit/test_bed_relaxation.cpp)
+std::string bed_scenario(const fs::path& save, double checkpoint_wall_interval) {
+  return R"(
+[simulation]
+duration = 0.01
+gravity = [0.0, 0.0, -9.81]
+threads = 1
+[output]
+checkpoint_wall_interval = )" +
+         std::to_string(checkpoint_wall_interval) + R"(
+[materials.glass]
+preset = "glass_beads"
+[contact]
+k_n = "auto"
+[timestep]
+dt = "auto"
+v_max = 1.0
+[[walls]]
+name = "floor"
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+material = "glass"
+[[walls]]
+name = "side"
+type = "cylinder"
+base_center = [0.0, 0.0, 0.0]
+axis = [0.0, 0.0, 1.0]
+radius = 0.008
+height = 0.06
+side = "inner"
+material = "glass"
+[grains.bed]
+count = 300
+material = "glass"
+seed = 3
+save = ")" +
+         save.string() +
+         R"("
+size = { type = "mono", radius = 1e-3 }
+region = { type = "cylinder", base_center = [0.0, 0.0, 0.0], radius = 0.008, height = 0.06 }
+settle = { time_max = 0.5, stiffness_factor = 0.04 }
+)";
+}
+
+class SettlingResume : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("regolith_settling_resume_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // The bed's grains after a settling never cut short, settled into dir/NAME/bed.h5.
+  Particles settled(const std::string& name, double interval, const SettleProgress& progress) {
+    const fs::path save = dir_ / name / "bed.h5";
+    Scenario s =
+        load_scenario(testing::ScenarioFile("settling_" + name, bed_scenario(save, interval)), {});
+    return build_setup(s, 1, progress).sim->grains;
+  }
+  fs::path dir_;
+};
+
+// every grain's position and velocity the same to the last bit
+void expect_same_bed(const Particles& a, const Particles& b) {
+  ASSERT_EQ(a.size(), b.size());
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a.id[i] != b.id[i] || a.position[i] != b.position[i] || a.velocity[i] != b.velocity[i])
+      ++differing;
+  EXPECT_EQ(differing, 0u) << "of " << a.size() << " grains";
+}
+
+// A progress callback that throws `E` at its `n`th call in the given phase (the relaxation's
+// reported time starts again from 0).
+template <typename E>
+SettleProgress stop_at(int n, bool relaxing, E e) {
+  auto calls = std::make_shared<int>(0);
+  auto phase_relax = std::make_shared<bool>(false);
+  auto last_t = std::make_shared<double>(-1);
+  return [=](double t, long long, double, double) {
+    if (t < *last_t) *phase_relax = true;
+    *last_t = t;
+    if (*phase_relax == relaxing && ++*calls == n) throw e;
+  };
+}
+
+TEST_F(SettlingResume, InterruptedWhileSettlingTheSameCommandEndsWithTheSameBed) {
+  const Particles reference = settled("reference", 300, {});
+  const fs::path save = dir_ / "cut" / "bed.h5";
+  const fs::path settling = dir_ / "cut" / "bed.settling.h5";
+  try {
+    settled("cut", 300, stop_at(60, false, Interrupted{2, {}}));  // at t = 0.06 s of settling
+    FAIL() << "the settling was not interrupted";
+  } catch (const Interrupted& i) {
+    EXPECT_EQ(i.saved, settling.string());
+  }
+  ASSERT_TRUE(fs::exists(settling));
+  EXPECT_FALSE(fs::exists(save));
+  EXPECT_NEAR(read_checkpoint(settling).time, 0.06, 1e-3);
+  const Particles resumed = settled("cut", 300, {});
+  expect_same_bed(resumed, reference);
+  EXPECT_TRUE(fs::exists(save));
+  EXPECT_FALSE(fs::exists(settling)) << "the settling file outlives the saved bed";
+}
+
+TEST_F(SettlingResume, InterruptedWhileRelaxingTheSameCommandEndsWithTheSameBed) {
+  const Particles reference = settled("reference", 300, {});
+  const fs::path settling = dir_ / "cut" / "bed.settling.h5";
+  try {
+    settled("cut", 300, stop_at(2, true, Interrupted{15, {}}));
+    FAIL() << "the relaxation was not interrupted";
+  } catch (const Interrupted& i) {
+    EXPECT_EQ(i.saved, settling.string());
+  }
+  ASSERT_TRUE(fs::exists(settling));
+  const Particles resumed = settled("cut", 300, {});
+  expect_same_bed(resumed, reference);
+  EXPECT_FALSE(fs::exists(settling));
+}
+
+// A crash leaves no chance to save: what the last save on the wall clock holds is resumed
+// (checkpoint_wall_interval = 0.001 s: a save at almost every check).
+TEST_F(SettlingResume, CrashedWhileSettlingTheLastTimedSaveIsResumed) {
+  const Particles reference = settled("reference", 300, {});
+  const fs::path settling = dir_ / "crash" / "bed.settling.h5";
+  EXPECT_THROW(settled("crash", 0.001, stop_at(80, false, std::runtime_error("crash"))),
+               std::runtime_error);
+  ASSERT_TRUE(fs::exists(settling));
+  const double t = read_checkpoint(settling).time;
+  EXPECT_GT(t, 0.0);
+  EXPECT_LT(t, 0.08 + 1e-9);
+  const Particles resumed = settled("crash", 300, {});
+  expect_same_bed(resumed, reference);
+}
+
+// A settling file of another bed (here: another seed) is not resumed.
+TEST_F(SettlingResume, SettlingFileOfAnotherBedIsNotResumed) {
+  const fs::path save = dir_ / "other" / "bed.h5";
+  const fs::path settling = dir_ / "other" / "bed.settling.h5";
+  try {
+    settled("other", 300, stop_at(40, false, Interrupted{2, {}}));
+  } catch (const Interrupted&) {
+  }
+  ASSERT_TRUE(fs::exists(settling));
+  // seed 4's bed does not meet the relaxation's force criterion: its relaxation stops at 0.01 s
+  const auto seed4 = [](std::string text) {
+    text.replace(text.find("seed = 3"), 8, "seed = 4");
+    text.replace(text.find("settle = { "), 11, "settle = { relax_time_max = 0.01, ");
+    return text;
+  };
+  const std::string text = seed4(bed_scenario(save, 300));
+  Scenario s = load_scenario(testing::ScenarioFile("settling_other4", text), {});
+  ::testing::internal::CaptureStderr();
+  const Particles other = build_setup(s, 1, {}).sim->grains;
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("holds the settling of another bed"), std::string::npos) << err;
+  EXPECT_EQ(err.find("resuming"), std::string::npos) << err;
+  // and it is the bed of seed 4 from the start
+  const Particles fresh4 = [&] {
+    Scenario s4 =
+        load_scenario(testing::ScenarioFile("settling_fresh4",
+                                            seed4(bed_scenario(dir_ / "fresh4" / "bed.h5", 300))),
+                      {});
+    return build_setup(s4, 1, {}).sim->grains;
+  }();
+  expect_same_bed(other, fresh4);
+}
+
+}  // namespace
+}  // namespace regolith
