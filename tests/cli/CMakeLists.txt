@@ -336,3 +336,10 @@ add_test(NAME cli.probe_without_bed_uses_surface_z
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/probe_without_bed.sh $<TARGET_FILE:regolith>
                  ${BASE} ${CMAKE_CURRENT_BINARY_DIR}/out_probe_without_bed)
 set_tests_properties(cli.probe_without_bed_uses_surface_z PROPERTIES LABELS "cli")
+
+# The calibration suite's uniaxial compression on half its sample: equilibrium of the walls'
+# forces, the Voigt upper bound on the measured modulus, 0 < K0 < 1 (tools/compression.py).
+add_test(NAME cli.compression_calibration
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compression_calibration.sh $<TARGET_FILE:regolith>
+                 ${CMAKE_CURRENT_BINARY_DIR}/out_compression_calibration)
+set_tests_properties(cli.compression_calibration PROPERTIES LABELS "cli" TIMEOUT 400)
