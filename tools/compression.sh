@@ -25,9 +25,17 @@ one() {
 import sys, h5py
 f = h5py.File(sys.argv[1], 'r')
 print(f\"{(f['grains/position'][:, 2] + f['grains/radius'][:]).max() + 5e-5:.7f}\")" "$bed")
+  # A denser packing (glass beads) reaches the window sooner, and the piston then presses on
+  # until the largest overlap reaches simulation.max_overlap_ratio: the run stops there with exit
+  # 3 and closed files, past the window, which is all the fits need.
+  rc=0
   "$regolith" run scenarios/calibration/compression.toml --out "$d/run" "${mat[@]}" \
-    --set "grains.checkpoint=\"$bed\"" --set "walls.3.point=[0.0, 0.0, $top]" > "$d/run.log" 2>&1 ||
-    { echo "compression.sh: $p seed $s: compression failed (log: $d/run.log)" >&2; return 1; }
+    --set "grains.checkpoint=\"$bed\"" --set "walls.3.point=[0.0, 0.0, $top]" > "$d/run.log" 2>&1 || rc=$?
+  if [ $rc -eq 3 ] && grep -q "maximum overlap is" "$d/run.log"; then
+    echo "compression.sh: $p seed $s: the piston stopped at the overlap bound ($(grep -o 't = [0-9.e-]* s' "$d/run.log" | head -1))" >&2
+  elif [ $rc -ne 0 ]; then
+    echo "compression.sh: $p seed $s: compression failed (log: $d/run.log)" >&2; return 1
+  fi
   /usr/bin/python3 tools/compression.py "$d/run/compression.h5" --sound-speed "$sound" \
     --json "$d/fit.json" --plot "$d/stress_strain.png"
 }

@@ -203,15 +203,27 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
   const std::vector<Vec3> basis =
       fcc ? std::vector<Vec3>(fcc_basis, fcc_basis + 4) : std::vector<Vec3>{Vec3::Zero()};
   const Vec3 room = hi - lo - Vec3::Constant(2 * r_max);
+  // Along a periodic axis that the region spans whole, the lattice tiles the period: n cells of
+  // edge L / n >= a (stretched by less than one cell over the box), sites half a cell from the
+  // faces, so the layer has no seam across them (a floor paved over a periodic strip).
+  int n[3];
+  Vec3 edge = Vec3::Constant(a), first = lo + Vec3::Constant(r_max);
+  for (int ax = 0; ax < 3; ++ax) {
+    n[ax] = static_cast<int>(std::floor(room[ax] / a)) + 1;
+    const double length = hi[ax] - lo[ax];
+    if (box.periodic[ax] && std::abs(lo[ax] - box.lo[ax]) < 1e-12 &&
+        std::abs(hi[ax] - box.hi[ax]) < 1e-12 && length >= a) {
+      n[ax] = static_cast<int>(std::floor(length / a * (1 + 1e-12)));
+      edge[ax] = length / n[ax];
+      first[ax] = lo[ax] + 0.5 * edge[ax];
+    }
+  }
   if (room.minCoeff() >= 0) {
-    const int nx = static_cast<int>(std::floor(room.x() / a)) + 1;
-    const int ny = static_cast<int>(std::floor(room.y() / a)) + 1;
-    const int nz = static_cast<int>(std::floor(room.z() / a)) + 1;
-    for (int k = 0; k < nz; ++k)
-      for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i)
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i)
           for (const Vec3& b : basis) {
-            const Vec3 x = lo + Vec3::Constant(r_max) + a * (Vec3(i, j, k) + b);
+            const Vec3 x = first + edge.cwiseProduct(Vec3(i, j, k) + b);
             if ((x - lo).minCoeff() < r_max - 1e-12 || (hi - x).minCoeff() < r_max - 1e-12)
               continue;
             if (region.kind == BedRegion::Kind::kCylinder) {

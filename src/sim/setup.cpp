@@ -30,8 +30,11 @@ std::string bed_fingerprint(const Scenario& s, const DerivedTimestep& d) {
   std::ostringstream f;
   f.precision(17);
   f << "bed v5 (relaxed on the run's spring and gravity) k_n=" << d.k_n << " dt=" << d.dt
-    << " skin=" << d.skin << " resort_every=" << s.resort_every << "\n"
-    << s.bed_inputs;
+    << " skin=" << d.skin << " resort_every=" << s.resort_every << "\n";
+  // lattices that tile a periodic box (since v5's beds were saved)
+  if (s.box.any() && s.bed.region.lattice != BedRegion::Lattice::kRandom)
+    f << "periodic lattice tiles the box\n";
+  f << s.bed_inputs;
   return f.str();
 }
 
