@@ -1,15 +1,22 @@
 #!/usr/bin/env bash
-# The calibration suite (scenarios/calibration/): for each grain material preset, the packing
-# fraction, bulk density and porosity of a bed settled at 1 g in a periodic patch
-# (scenarios/calibration/packing.toml, tools/packing.py). Writes out/calibration/PRESET/ and a
-# table in out/calibration/summary.md. ~1 minute a preset on one core.
-#   PRESETS="glass_beads moderate gravel dry_sand basalt" JOBS=2 tools/calibration.sh
-# (The angle of repose of thesis Sec. 2.3.2 and the uniaxial compression of Sec. 3.4.1 are not
-# in the suite yet.)
+# The calibration suite (scenarios/calibration/), one command for all three parts:
+# 1. packing: for each grain material preset, the packing fraction, bulk density and porosity of
+#    a bed settled at 1 g in a periodic patch (packing.toml, tools/packing.py); ~1 minute a
+#    preset on one core;
+# 2. angle of repose (thesis Sec. 2.3.2, Table 2.1): a column collapsed onto a rough floor, at
+#    1 g and, for LOW_G presets, 1e-3 g (tools/repose.sh); ~2 minutes a preset at 1 g, ~10 at
+#    1e-3 g;
+# 3. uniaxial compression (thesis Sec. 3.4.1): constrained modulus, K0, Poisson ratio, Young's
+#    modulus, P-wave speed and the k_n for a sound speed, over SEEDS beds (tools/compression.sh);
+#    ~2.5 minutes a preset and seed.
+# Writes out/calibration/summary.md (all three tables) and each part's runs and plots.
+#   PRESETS="glass_beads moderate gravel" LOW_G=moderate SEEDS="1 2 3" JOBS=2 tools/calibration.sh
+# PACKING_PRESETS (default: those and dry_sand, basalt), PARTS="packing repose compression".
 set -euo pipefail
 regolith=${REGOLITH:-build/regolith}
 cd "$(dirname "$0")/.."
-presets=${PRESETS:-glass_beads moderate gravel dry_sand basalt}; jobs=${JOBS:-2}
+presets=${PACKING_PRESETS:-${PRESETS:-glass_beads moderate gravel} dry_sand basalt}; jobs=${JOBS:-2}
+parts=${PARTS:-packing repose compression}
 out=out/calibration; mkdir -p "$out"
 one() {
   set -eu
@@ -21,10 +28,19 @@ one() {
 }
 export -f one
 export regolith out
-printf '%s\n' $presets | xargs -P "$jobs" -I{} bash -c 'one {}' > "$out/packing.txt"
+if [[ " $parts " == *" packing "* ]]; then
+  printf '%s\n' $presets | xargs -P "$jobs" -I{} bash -c 'one {}' > "$out/packing.txt"
+  {
+    echo "| preset | packing fraction | bulk density (kg/m^3) | porosity |"
+    echo "|---|---:|---:|---:|"
+    sort "$out/packing.txt" | sed -n 's/^\([a-z_]*\) .*packing fraction \([0-9.]*\) .*bulk density \([0-9]*\) kg.*porosity \([0-9.]*\)$/| \1 | \2 | \3 | \4 |/p'
+  } > "$out/packing.md"
+fi
+[[ " $parts " == *" repose "* ]] && tools/repose.sh
+[[ " $parts " == *" compression "* ]] && tools/compression.sh
 {
-  echo "| preset | packing fraction | bulk density (kg/m^3) | porosity |"
-  echo "|---|---:|---:|---:|"
-  sort "$out/packing.txt" | sed -n 's/^\([a-z_]*\) .*packing fraction \([0-9.]*\) .*bulk density \([0-9]*\) kg.*porosity \([0-9.]*\)$/| \1 | \2 | \3 | \4 |/p'
+  for part in packing repose compression; do
+    [ -f "$out/$part.md" ] && { echo "## $part"; echo; cat "$out/$part.md"; echo; }
+  done
 } > "$out/summary.md"
 cat "$out/summary.md"

@@ -2,7 +2,7 @@
 # usage: compression_calibration.sh REGOLITH OUT_DIR
 # The calibration suite's uniaxial compression (scenarios/calibration/compression*.toml,
 # tools/compression.py) on half its sample (2,000 grains, 4 cm x 2 cm periodic in y), at its
-# production step and piston speed. What a quasi-static oedometric test must show over the fit
+# production step and piston speed, for 40 ms (past the window, short of the overlap bound). What a quasi-static oedometric test must show over the fit
 # window (tools/compression.py --json):
 # - equilibrium: the floor carries the piston's load plus the bed's weight, to 3%; the two x
 #   walls carry the same lateral force, to 5% (mean over the window);
@@ -25,7 +25,8 @@ import sys, h5py
 f = h5py.File(sys.argv[1], 'r')
 print(f\"{(f['grains/position'][:, 2] + f['grains/radius'][:]).max() + 5e-5:.7f}\")" "$bed")
 "$bin" run "$root/scenarios/calibration/compression.toml" --out "$out/run" "${half[@]}" \
-  --set "grains.checkpoint=\"$bed\"" --set "walls.3.point=[0.0, 0.0, $top]" > "$out/run.log" 2>&1 ||
+  --set "grains.checkpoint=\"$bed\"" --set "walls.3.point=[0.0, 0.0, $top]" \
+  --set simulation.duration=0.04 > "$out/run.log" 2>&1 ||
   { tail -5 "$out/run.log"; echo "compression_calibration.sh: the compression failed"; exit 1; }
 "$py" "$root/tools/compression.py" "$out/run/compression.h5" --json "$out/fit.json" || exit 1
 "$py" - "$out/fit.json" <<'PY'
