@@ -29,3 +29,12 @@ add_test(NAME view.packing_tool
          COMMAND /usr/bin/python3 ${VIEW}/test_packing_tool.py ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/packing_tool)
 set_tests_properties(view.packing_tool PROPERTIES LABELS "view")
+# tools/repose.py and tools/compression.py on files of known slope and known moduli.
+add_test(NAME view.repose_tool
+         COMMAND /usr/bin/python3 ${VIEW}/test_repose_tool.py ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/repose_tool)
+set_tests_properties(view.repose_tool PROPERTIES LABELS "view")
+add_test(NAME view.compression_tool
+         COMMAND /usr/bin/python3 ${VIEW}/test_compression_tool.py ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/compression_tool)
+set_tests_properties(view.compression_tool PROPERTIES LABELS "view")
