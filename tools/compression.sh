@@ -6,11 +6,14 @@
 # stress_strain.png) and out/calibration/compression.md (mean and standard deviation over the
 # seeds). ~2.5 minutes per preset and seed on one core.
 #   PRESETS="moderate glass_beads gravel" SEEDS="1 2 3" JOBS=2 SOUND_SPEED=200 tools/compression.sh
+# DURATION (s, default: compression.toml's 0.06) for a loose packing whose top layer takes
+# longer to pack (gravel: 0.12).
 set -euo pipefail
 regolith=${REGOLITH:-build/regolith}
 cd "$(dirname "$0")/.."
 presets=${PRESETS:-moderate glass_beads gravel}; seeds=${SEEDS:-1 2 3}; jobs=${JOBS:-2}
 sound=${SOUND_SPEED:-200}
+duration=${DURATION:-}
 out=out/calibration/compression; mkdir -p "$out"
 one() {
   set -eu
@@ -18,6 +21,7 @@ one() {
   d=$out/${p}_s$s; mkdir -p "$d"
   bed=out/beds/compression_${p}_s$s.h5
   mat=(--set materials.grain.preset="$p")
+  dur=(); [ -n "$duration" ] && dur=(--set simulation.duration="$duration")
   "$regolith" run scenarios/calibration/compression_bed.toml --out "$d/bed" "${mat[@]}" \
     --set grains.bed.seed="$s" --set "grains.bed.save=\"$bed\"" > "$d/bed.log" 2>&1 ||
     { echo "compression.sh: $p seed $s: settling failed (log: $d/bed.log)" >&2; return 1; }
@@ -29,10 +33,10 @@ print(f\"{(f['grains/position'][:, 2] + f['grains/radius'][:]).max() + 5e-5:.7f}
   # until the largest overlap reaches simulation.max_overlap_ratio: the run stops there with exit
   # 3 and closed files, past the window, which is all the fits need.
   rc=0
-  "$regolith" run scenarios/calibration/compression.toml --out "$d/run" "${mat[@]}" \
+  "$regolith" run scenarios/calibration/compression.toml --out "$d/run" "${mat[@]}" "${dur[@]}" \
     --set "grains.checkpoint=\"$bed\"" --set "walls.3.point=[0.0, 0.0, $top]" > "$d/run.log" 2>&1 || rc=$?
   if [ $rc -eq 3 ] && grep -q "maximum overlap is" "$d/run.log"; then
-    echo "compression.sh: $p seed $s: the piston stopped at the overlap bound ($(grep -o 't = [0-9.e-]* s' "$d/run.log" | head -1))" >&2
+    echo "compression.sh: $p seed $s: the piston stopped at the overlap bound ($(grep -o 'unstable at t = [0-9.e-]* s' "$d/run.log" | head -1))" >&2
   elif [ $rc -ne 0 ]; then
     echo "compression.sh: $p seed $s: compression failed (log: $d/run.log)" >&2; return 1
   fi
@@ -40,7 +44,7 @@ print(f\"{(f['grains/position'][:, 2] + f['grains/radius'][:]).max() + 5e-5:.7f}
     --json "$d/fit.json" --plot "$d/stress_strain.png"
 }
 export -f one
-export regolith out sound
+export regolith out sound duration
 for p in $presets; do for s in $seeds; do echo "$p $s"; done; done |
   xargs -P "$jobs" -I{} bash -c 'one "{}"'
 /usr/bin/python3 - "$out" $presets <<'PY'
