@@ -15,7 +15,8 @@
 set -euo pipefail
 regolith=${REGOLITH:-build/regolith}
 cd "$(dirname "$0")/.."
-presets=${PACKING_PRESETS:-${PRESETS:-glass_beads moderate gravel} dry_sand basalt}; jobs=${JOBS:-2}
+presets=$(printf '%s\n' ${PACKING_PRESETS:-${PRESETS:-glass_beads moderate gravel} dry_sand basalt} | sort -u)
+jobs=${JOBS:-2}
 parts=${PARTS:-packing repose compression}
 out=out/calibration; mkdir -p "$out"
 one() {
@@ -28,19 +29,21 @@ one() {
 }
 export -f one
 export regolith out
+status=0  # a failed part does not keep the others out of the summary
 if [[ " $parts " == *" packing "* ]]; then
-  printf '%s\n' $presets | xargs -P "$jobs" -I{} bash -c 'one {}' > "$out/packing.txt"
+  printf '%s\n' $presets | xargs -P "$jobs" -I{} bash -c 'one {}' > "$out/packing.txt" || status=1
   {
     echo "| preset | packing fraction | bulk density (kg/m^3) | porosity |"
     echo "|---|---:|---:|---:|"
     sort "$out/packing.txt" | sed -n 's/^\([a-z_]*\) .*packing fraction \([0-9.]*\) .*bulk density \([0-9]*\) kg.*porosity \([0-9.]*\)$/| \1 | \2 | \3 | \4 |/p'
   } > "$out/packing.md"
 fi
-[[ " $parts " == *" repose "* ]] && tools/repose.sh
-[[ " $parts " == *" compression "* ]] && tools/compression.sh
+if [[ " $parts " == *" repose "* ]]; then tools/repose.sh || status=1; fi
+if [[ " $parts " == *" compression "* ]]; then tools/compression.sh || status=1; fi
 {
   for part in packing repose compression; do
     [ -f "$out/$part.md" ] && { echo "## $part"; echo; cat "$out/$part.md"; echo; }
   done
 } > "$out/summary.md"
 cat "$out/summary.md"
+exit $status

@@ -45,16 +45,21 @@ print(f\"{(f['grains/position'][:, 2] + f['grains/radius'][:]).max() + 5e-5:.7f}
 }
 export -f one
 export regolith out sound duration
+status=0  # a failed bed does not keep the others out of the table
 for p in $presets; do for s in $seeds; do echo "$p $s"; done; done |
-  xargs -P "$jobs" -I{} bash -c 'one "{}"'
-/usr/bin/python3 - "$out" $presets <<'PY'
+  xargs -P "$jobs" -I{} bash -c 'one "{}"' || status=1
+# the table: every preset and seed measured in the folder so far
+/usr/bin/python3 - "$out" <<'PY'
 import json, pathlib, sys
 import numpy as np
 out = pathlib.Path(sys.argv[1])
+presets = sorted({f.parent.name.rsplit("_s", 1)[0] for f in out.glob("*_s*/fit.json")})
 rows = ["| preset | seeds | M (MPa) | K0 | nu | E (MPa) | packing | c_p (m/s) | Z | M / Voigt | k_n for "
         "c_p = %s m/s (N/m) |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
-for p in sys.argv[2:]:
+all_fits = []
+for p in presets:
     fits = [json.loads(f.read_text()) for f in sorted(out.glob(f"{p}_s*/fit.json"))]
+    all_fits += fits
     if not fits:
         continue
     def ms(key, scale=1.0, fmt="{:.2f}"):
@@ -65,10 +70,11 @@ for p in sys.argv[2:]:
                 f"{ms('lateral_ratio_k0')} | {ms('poisson_ratio')} | {ms('youngs_modulus_pa', 1e-6)} | "
                 f"{ms('packing_fraction', fmt='{:.3f}')} | {ms('p_wave_speed_m_s', fmt='{:.0f}')} | "
                 f"{ms('coordination_number')} | {ratio.mean():.2f} | "
-                f"{ms('k_n_for_target_n_m', 1.0, '{:.3g}')} |")
-k_n = fits[0]["k_n"] if fits else 0
-text = "\n".join(rows).replace("%s", str(fits[0].get("sound_speed_target_m_s", "")) if fits else "")
+                f"{ms('k_n_for_target_n_m', 1.0, '{:.3g}') if 'k_n_for_target_n_m' in fits[0] else '-'} |")
+k_n = all_fits[0]["k_n"] if all_fits else 0
+text = "\n".join(rows).replace("%s", str(all_fits[0].get("sound_speed_target_m_s", "-")) if all_fits else "-")
 text += f"\n\nk_n = {k_n:g} N/m in every run; mean ± standard deviation over the seeds.\n"
 (out.parent / "compression.md").write_text(text)
 print(text)
 PY
+exit $status

@@ -34,8 +34,9 @@ one() {
 }
 export -f one
 export regolith out
+status=0  # a failed run does not keep the others out of the table
 { for p in $presets; do echo "$p 1g"; done; for p in $low_g; do echo "$p 1e-3g"; done; } |
-  xargs -P "$jobs" -I{} bash -c 'one "{}"'
+  xargs -P "$jobs" -I{} bash -c 'one "{}"' || status=1
 /usr/bin/python3 - "$out" <<'PY'
 import json, pathlib, sys
 out = pathlib.Path(sys.argv[1])
@@ -53,3 +54,4 @@ text = "\n".join(rows) + "\n"
 (out.parent / "repose.md").write_text(text)
 print(text)
 PY
+exit $status

@@ -204,18 +204,22 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
       fcc ? std::vector<Vec3>(fcc_basis, fcc_basis + 4) : std::vector<Vec3>{Vec3::Zero()};
   const Vec3 room = hi - lo - Vec3::Constant(2 * r_max);
   // Along a periodic axis that the region spans whole, the lattice tiles the period: n cells of
-  // edge L / n >= a (stretched by less than one cell over the box), sites half a cell from the
-  // faces, so the layer has no seam across them (a floor paved over a periodic strip).
+  // edge L / n >= a (stretched by less than one cell over the box), its planes of sites (every
+  // edge, every half edge for fcc) half a plane spacing from the faces, so the fill has no seam
+  // across them (a floor paved over a periodic strip). Such an axis needs no clearance from its
+  // faces: a jittered grain past one is wrapped to the other.
   int n[3];
+  bool tiled[3] = {false, false, false};
   Vec3 edge = Vec3::Constant(a), first = lo + Vec3::Constant(r_max);
   for (int ax = 0; ax < 3; ++ax) {
     n[ax] = static_cast<int>(std::floor(room[ax] / a)) + 1;
     const double length = hi[ax] - lo[ax];
     if (box.periodic[ax] && std::abs(lo[ax] - box.lo[ax]) < 1e-12 &&
         std::abs(hi[ax] - box.hi[ax]) < 1e-12 && length >= a) {
+      tiled[ax] = true;
       n[ax] = static_cast<int>(std::floor(length / a * (1 + 1e-12)));
       edge[ax] = length / n[ax];
-      first[ax] = lo[ax] + 0.5 * edge[ax];
+      first[ax] = lo[ax] + (fcc ? 0.25 : 0.5) * edge[ax];
     }
   }
   if (room.minCoeff() >= 0) {
@@ -224,8 +228,11 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
         for (int i = 0; i < n[0]; ++i)
           for (const Vec3& b : basis) {
             const Vec3 x = first + edge.cwiseProduct(Vec3(i, j, k) + b);
-            if ((x - lo).minCoeff() < r_max - 1e-12 || (hi - x).minCoeff() < r_max - 1e-12)
-              continue;
+            bool clear = true;  // of the region's faces, but those of tiled axes
+            for (int ax = 0; ax < 3; ++ax)
+              clear = clear && (tiled[ax] || (x[ax] - lo[ax] >= r_max - 1e-12 &&
+                                              hi[ax] - x[ax] >= r_max - 1e-12));
+            if (!clear) continue;
             if (region.kind == BedRegion::Kind::kCylinder) {
               const double rho =
                   std::hypot(x.x() - region.base_center.x(), x.y() - region.base_center.y());
@@ -237,7 +244,7 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
             // far from its site), so that no grain meets another's image across a face
             bool inside = true;
             for (int a = 0; a < 3; ++a)
-              if (box.periodic[a])
+              if (box.periodic[a] && !tiled[a])
                 inside = inside && x[a] - lo[a] >= 0.5 * spacing - 1e-12 &&
                          hi[a] - x[a] >= 0.5 * spacing - 1e-12;
             if (!inside) continue;
@@ -260,8 +267,11 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
   for (std::size_t n = 0; n < radii.size(); ++n) {
     const double room = 0.5 * spacing - radii[n];  // >= 0: free play of this grain in its cell
     const Vec3 jitter = room * Vec3(u(rng), u(rng), u(rng)) / std::sqrt(3.0);
-    out.add(first_id + static_cast<std::int64_t>(n), sites[n] + jitter, Vec3::Zero(), Vec3::Zero(),
-            radii[n], density, material);
+    Vec3 x = sites[n] + jitter;
+    Image image = Image::Zero();
+    box.wrap(x, image);  // past a face of a tiled axis: into the box (the counter starts at 0)
+    out.add(first_id + static_cast<std::int64_t>(n), x, Vec3::Zero(), Vec3::Zero(), radii[n],
+            density, material);
   }
 }
 

@@ -261,11 +261,12 @@ BedRelaxation relax_bed(CheckpointState& bed, const std::vector<Wall>& still, co
     }
     if ((relax.step_index() - step0) % check_every == 0) {
       r.at_rest = measure();
+      if (r.at_rest) break;  // before the progress call, as in the settling loop
       save_on_interrupt(file, relax, mark, [&] {
         // the relaxation's own time, from 0: a caller sees the time go back and starts a new line
         if (progress) progress(relax.time() - t0, relax.step_index(), r.ke_per_grain, ke_target);
       });
-      if (!r.at_rest) file.save(relax, mark, false);
+      file.save(relax, mark, false);
     }
   }
   r.steps = relax.step_index() - step0;
@@ -534,6 +535,11 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
       const bool resume = file.load(resumed, mark);
       Particles bed = resume ? resumed.particles : grains;
       if (!resume) {
+        // a checkpoint's grains below grains.fixed_below are the substrate the bed settles on
+        // (the glued floor of the angle-of-repose runs): fixed already while it settles
+        if (s.fixed_below)
+          for (std::size_t i = 0; i < bed.size(); ++i)
+            if (bed.position[i].z() < *s.fixed_below) bed.fix(i);
         // listed grains with_bed first, so the bed fills around them (an intruder at the bottom)
         std::vector<PlacedGrain> around;
         const std::size_t first_with_bed = bed.size();
@@ -610,11 +616,13 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
           }
           if (settle.step_index() % check_every == 0) {
             ke = settle.kinetic_energy() / bed.size();
+            // the stop test first: an interrupt then saves only a state the loop goes on from,
+            // so that a resumed settling stops where an uninterrupted one does
+            if (settle.time() > std::min(mark.fall, 0.5 * s.bed.settle_time_max) && ke < threshold)
+              break;
             save_on_interrupt(file, settle, mark, [&] {
               if (progress) progress(settle.time(), settle.step_index(), ke, threshold);
             });
-            if (settle.time() > std::min(mark.fall, 0.5 * s.bed.settle_time_max) && ke < threshold)
-              break;
             file.save(settle, mark, false);
           }
         }

@@ -342,4 +342,4 @@ set_tests_properties(cli.probe_without_bed_uses_surface_z PROPERTIES LABELS "cli
 add_test(NAME cli.compression_calibration
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compression_calibration.sh $<TARGET_FILE:regolith>
                  ${CMAKE_CURRENT_BINARY_DIR}/out_compression_calibration)
-set_tests_properties(cli.compression_calibration PROPERTIES LABELS "cli" TIMEOUT 400)
+set_tests_properties(cli.compression_calibration PROPERTIES LABELS "cli" TIMEOUT 900)

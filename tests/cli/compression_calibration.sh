@@ -26,8 +26,14 @@ f = h5py.File(sys.argv[1], 'r')
 print(f\"{(f['grains/position'][:, 2] + f['grains/radius'][:]).max() + 5e-5:.7f}\")" "$bed")
 "$bin" run "$root/scenarios/calibration/compression.toml" --out "$out/run" "${half[@]}" \
   --set "grains.checkpoint=\"$bed\"" --set "walls.3.point=[0.0, 0.0, $top]" \
-  --set simulation.duration=0.04 > "$out/run.log" 2>&1 ||
-  { tail -5 "$out/run.log"; echo "compression_calibration.sh: the compression failed"; exit 1; }
+  --set simulation.duration=0.04 > "$out/run.log" 2>&1 || {
+  # past the window the piston may reach the overlap bound (exit 3, files closed), as in
+  # tools/compression.sh
+  rc=$?
+  if [ $rc -ne 3 ] || ! grep -q "maximum overlap is" "$out/run.log"; then
+    tail -5 "$out/run.log"; echo "compression_calibration.sh: the compression failed ($rc)"; exit 1
+  fi
+}
 "$py" "$root/tools/compression.py" "$out/run/compression.h5" --json "$out/fit.json" || exit 1
 "$py" - "$out/fit.json" <<'PY'
 import json, sys

@@ -27,7 +27,8 @@ grep -Fq -- "$msg" <<<"$err" || { echo "exit $rc but the message is not '$msg': 
 rc=$?
 err=$(tr '\r\n' '  ' <"$out/stderr2")
 [ $rc -eq 0 ] || { echo "the resumed run exited $rc: $err"; exit 1; }
-grep -Fq "regolith: resuming the bed's settling from $settling at t = " <<<"$err" ||
+# (the signal may have found the bed relaxing already, after its settling)
+grep -Eq "regolith: resuming the bed's (settling|relaxation) from $settling at t = " <<<"$err" ||
   { echo "the second run did not resume the settling: $err"; exit 1; }
 [ -s "$save" ] || { echo "no saved bed $save after the resumed settling"; exit 1; }
 [ ! -e "$settling" ] || { echo "the settling file $settling outlives the saved bed"; exit 1; }

@@ -76,12 +76,19 @@ class SettlingResume : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // The bed's grains after a settling never cut short, settled into dir/NAME/bed.h5.
+  // The bed's grains settled into dir/NAME/bed.h5 (resuming a settling file there, if any).
   Particles settled(const std::string& name, double interval, const SettleProgress& progress) {
     const fs::path save = dir_ / name / "bed.h5";
     Scenario s =
         load_scenario(testing::ScenarioFile("settling_" + name, bed_scenario(save, interval)), {});
     return build_setup(s, 1, progress).sim->grains;
+  }
+  // The same, and what it printed on stderr (the "resuming ..." line).
+  Particles settled_saying(const std::string& name, std::string& err) {
+    ::testing::internal::CaptureStderr();
+    Particles p = settled(name, 300, {});
+    err = ::testing::internal::GetCapturedStderr();
+    return p;
   }
   fs::path dir_;
 };
@@ -123,7 +130,10 @@ TEST_F(SettlingResume, InterruptedWhileSettlingTheSameCommandEndsWithTheSameBed)
   ASSERT_TRUE(fs::exists(settling));
   EXPECT_FALSE(fs::exists(save));
   EXPECT_NEAR(read_checkpoint(settling).time, 0.06, 1e-3);
-  const Particles resumed = settled("cut", 300, {});
+  std::string err;
+  const Particles resumed = settled_saying("cut", err);
+  EXPECT_NE(err.find("resuming the bed's settling from " + settling.string()), std::string::npos)
+      << err;
   expect_same_bed(resumed, reference);
   EXPECT_TRUE(fs::exists(save));
   EXPECT_FALSE(fs::exists(settling)) << "the settling file outlives the saved bed";
@@ -139,7 +149,10 @@ TEST_F(SettlingResume, InterruptedWhileRelaxingTheSameCommandEndsWithTheSameBed)
     EXPECT_EQ(i.saved, settling.string());
   }
   ASSERT_TRUE(fs::exists(settling));
-  const Particles resumed = settled("cut", 300, {});
+  std::string err;
+  const Particles resumed = settled_saying("cut", err);
+  EXPECT_NE(err.find("resuming the bed's relaxation from " + settling.string()), std::string::npos)
+      << err;
   expect_same_bed(resumed, reference);
   EXPECT_FALSE(fs::exists(settling));
 }
@@ -155,7 +168,9 @@ TEST_F(SettlingResume, CrashedWhileSettlingTheLastTimedSaveIsResumed) {
   const double t = read_checkpoint(settling).time;
   EXPECT_GT(t, 0.0);
   EXPECT_LT(t, 0.08 + 1e-9);
-  const Particles resumed = settled("crash", 300, {});
+  std::string err;
+  const Particles resumed = settled_saying("crash", err);
+  EXPECT_NE(err.find("resuming the bed's settling"), std::string::npos) << err;
   expect_same_bed(resumed, reference);
 }
 
