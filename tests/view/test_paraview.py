@@ -18,6 +18,7 @@ import os
 import re
 import shutil
 import subprocess
+import time
 import sys
 import xml.etree.ElementTree as ET
 
@@ -88,7 +89,7 @@ def main():
         print("skip: position cross-check (no h5py)")
 
     png = os.path.join(work, "paraview.png")
-    for attempt in range(3):
+    for attempt in range(5):
         r = subprocess.run([xvfb, "-a", pvpython,
                             os.path.join(source, "tools", "paraview_render.py"), xdmf, "--time",
                             "0.0005", "--out", png, "--width", "400", "--height", "300"],
@@ -98,6 +99,7 @@ def main():
         if "bad X server connection" not in r.stderr:
             break
         print(f"note: Xvfb was not ready (attempt {attempt + 1}), trying again")
+        time.sleep(2 * (attempt + 1))
     check(r.returncode == 0, f"tools/paraview_render.py exits 0 ({r.returncode}: {r.stdout})")
     noise = noisy_lines(r.stderr)
     check(not noise, "tools/paraview_render.py prints no error or warning" +
@@ -122,11 +124,15 @@ def main():
                   out=os.path.join(docs_dir, "out", "impact"))
     with open(os.path.join(docs_dir, "recipe.py"), "w") as f:
         f.write(recipe)
-    for attempt in range(3):
+    for attempt in range(5):
         r = subprocess.run([xvfb, "-a", pvpython, "recipe.py"], cwd=docs_dir, capture_output=True,
                            text=True, timeout=300)
         if "bad X server connection" not in r.stderr:
             break
+        # three attempts in a row failed once on a machine running four simulations beside the
+        # suite (CI of 2026-12-18): the X server's start, again; wait a little longer each time
+        print(f"note: Xvfb was not ready for the recipe (attempt {attempt + 1}), trying again")
+        time.sleep(2 * (attempt + 1))
     # ParaView 5.11 under Xvfb fails to release its GLX context when it exits (docs/output.md):
     # that message, after the picture is saved, is the only one allowed
     noise = [line for line in noisy_lines(r.stderr) if "GLXBadContext" not in line
