@@ -12,6 +12,7 @@
 #include <string>
 
 #include "../support/scenario_file.hpp"
+#include "../support/small_glass_bed.hpp"
 #include "core/error.hpp"
 #include "io/scenario_reader.hpp"
 #include "sim/checkpoint_state.hpp"
@@ -22,49 +23,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// 300 glass beads of 1 mm settled on k_n x 0.04, then relaxed (tests/unit/test_bed_relaxation.cpp)
+// the small glass bed of tests/unit/test_bed_relaxation.cpp, saved to `save`, its settling saved
+// every `checkpoint_wall_interval` s of wall time
 std::string bed_scenario(const fs::path& save, double checkpoint_wall_interval) {
-  return R"(
-[simulation]
-duration = 0.01
-gravity = [0.0, 0.0, -9.81]
-threads = 1
-[output]
-checkpoint_wall_interval = )" +
-         std::to_string(checkpoint_wall_interval) + R"(
-[materials.glass]
-preset = "glass_beads"
-[contact]
-k_n = "auto"
-[timestep]
-dt = "auto"
-v_max = 1.0
-[[walls]]
-name = "floor"
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-material = "glass"
-[[walls]]
-name = "side"
-type = "cylinder"
-base_center = [0.0, 0.0, 0.0]
-axis = [0.0, 0.0, 1.0]
-radius = 0.008
-height = 0.06
-side = "inner"
-material = "glass"
-[grains.bed]
-count = 300
-material = "glass"
-seed = 3
-save = ")" +
-         save.string() +
-         R"("
-size = { type = "mono", radius = 1e-3 }
-region = { type = "cylinder", base_center = [0.0, 0.0, 0.0], radius = 0.008, height = 0.06 }
-settle = { time_max = 0.5, stiffness_factor = 0.04 }
-)";
+  std::string text = testing::kSmallGlassBed;
+  const std::string seed = "seed = 3\n";
+  text.replace(text.find(seed), seed.size(), seed + "save = \"" + save.string() + "\"\n");
+  return text + "[output]\ncheckpoint_wall_interval = " + std::to_string(checkpoint_wall_interval) +
+         "\n";
 }
 
 class SettlingResume : public ::testing::Test {
