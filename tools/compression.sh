@@ -25,10 +25,7 @@ one() {
   "$regolith" run scenarios/calibration/compression_bed.toml --out "$d/bed" "${mat[@]}" \
     --set grains.bed.seed="$s" --set "grains.bed.save=\"$bed\"" > "$d/bed.log" 2>&1 ||
     { echo "compression.sh: $p seed $s: settling failed (log: $d/bed.log)" >&2; return 1; }
-  top=$(/usr/bin/python3 -c "
-import sys, h5py
-f = h5py.File(sys.argv[1], 'r')
-print(f\"{(f['grains/position'][:, 2] + f['grains/radius'][:]).max() + 5e-5:.7f}\")" "$bed")
+  top=$(/usr/bin/python3 tools/piston_height.py "$bed")
   # A denser packing (glass beads) reaches the window sooner, and the piston then presses on
   # until the largest overlap reaches simulation.max_overlap_ratio: the run stops there with exit
   # 3 and closed files, past the window, which is all the fits need.

@@ -20,10 +20,7 @@ half=(--set "periodic.y=[-0.01, 0.01]")
   --set grains.bed.count=2000 --set "grains.bed.save=\"$bed\"" \
   --set "grains.bed.region={type=\"box\", lo=[-0.02, -0.01, 0.0], hi=[0.02, 0.01, 0.05], lattice=\"random\"}" \
   > "$out/bed.log" 2>&1 || { tail -5 "$out/bed.log"; echo "compression_calibration.sh: settling failed"; exit 1; }
-top=$("$py" -c "
-import sys, h5py
-f = h5py.File(sys.argv[1], 'r')
-print(f\"{(f['grains/position'][:, 2] + f['grains/radius'][:]).max() + 5e-5:.7f}\")" "$bed")
+top=$("$py" "$root/tools/piston_height.py" "$bed")
 "$bin" run "$root/scenarios/calibration/compression.toml" --out "$out/run" "${half[@]}" \
   --set "grains.checkpoint=\"$bed\"" --set "walls.3.point=[0.0, 0.0, $top]" \
   --set simulation.duration=0.04 > "$out/run.log" 2>&1 || {
