@@ -88,6 +88,7 @@ set_target_properties(regolith_lib PROPERTIES OUTPUT_NAME regolith EXPORT_NAME r
 set(REGOLITH_PUBLIC_HEADERS
     regolith.hpp
     core/error.hpp core/profile.hpp core/state_archive.hpp core/types.hpp core/version.hpp
+    core/work_ranges.hpp
     granular/bed.hpp granular/contact_law.hpp granular/material.hpp
     granular/neighbour_list.hpp granular/pair_geometry.hpp granular/particles.hpp
     io/checkpoint.hpp io/data_dir.hpp io/run_output.hpp io/run_summary.hpp io/scenario_reader.hpp
@@ -95,6 +96,7 @@ set(REGOLITH_PUBLIC_HEADERS
     rigid/rigid_bodies.hpp rigid/thrusters.hpp
     sensors/imu.hpp
     sim/checkpoint_state.hpp sim/scenario_fingerprint.hpp sim/force_passes.hpp sim/recorders.hpp sim/setup.hpp
+    sim/thread_governor.hpp
     sim/simulation.hpp sim/timestep.hpp sim/touchdown.hpp sim/touchdown_record.hpp
     walls/mesh.hpp walls/mesh_contact.hpp walls/mesh_grid.hpp walls/wall.hpp
     walls/wall_contacts.hpp walls/wall_groups.hpp)

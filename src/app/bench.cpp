@@ -199,6 +199,7 @@ int command_bench(const BenchOptions& o) {
     s = load_scenario(o.scenario, o.overrides);
     std::printf("bench: case %s ('%s')\n", s.path.string().c_str(), s.name.c_str());
   }
+  s.adapt_threads = o.adapt_threads;
   ProgressLine settle_line("settling bench bed", s.bed.settle_time_max, 2.0);
   Setup setup = build_setup(s, o.threads, [&](double t, long long step, double ke, double thr) {
     char extra[96];
@@ -248,6 +249,7 @@ int command_bench(const BenchOptions& o) {
   std::printf("  memory %-52s %8.1f B/grain (the rest of the resident memory: libraries, set-up)\n",
               "state in total", double(state) / n);
   std::printf("peak_rss_bytes_per_grain=%.0f\n", status_kb("VmHWM") * 1024 / n);
+  if (o.adapt_threads) std::printf("%s\n", sim.governor().report().c_str());
   std::printf("particle_steps_per_second=%.4g\n", psps);
   return 0;
 }

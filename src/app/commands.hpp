@@ -36,6 +36,9 @@ struct BenchOptions {
   int warmup = -1;  // untimed steps first; -1 = 2000 for the built-in bed, 500 for a case
   std::string bed_cache = "out/bench";
   bool mesh = false;  // the container as one ~10,000-triangle mesh instead of five planes
+  // each step on the fastest of 1 .. threads (sim/thread_governor.hpp), as a run does; off by
+  // default, so that a figure is for the stated thread count
+  bool adapt_threads = false;
 };
 int command_bench(const BenchOptions& o);
 

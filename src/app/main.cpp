@@ -101,6 +101,9 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--threads", bench.threads, "OpenMP threads")
       ->capture_default_str()
       ->check(CLI::Range(1, int(regolith::kMaxThreads)));
+  bench_cmd->add_flag("--adapt-threads", bench.adapt_threads,
+                      "run each step on the fastest of 1 .. --threads threads, as `run` does "
+                      "(simulation.adapt_threads); without it every step uses --threads");
   bench_cmd->add_option("--steps", bench.steps, "timed steps")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

@@ -533,6 +533,8 @@ int run_scenario(const RunOptions& o) {
     summaries.push_back(touchdown_summary(t.name(), t.summary(sim)));
   if (!summaries.empty()) write_run_summary(h5, summaries);
   for (const SummaryGroup& g : summaries) print_summary(std::cout, g);
+  if (sim.governor().max_threads() > 1)
+    std::cerr << "regolith: " << sim.governor().report() << "\n";
   if (o.profile) {
     Profile& pr = sim.profile();
     for (int k = 0; k < int(Stage::kCount); ++k)

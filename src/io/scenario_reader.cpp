@@ -1223,6 +1223,7 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
     s.body_collisions = t.boolean("body_collisions", false);
     s.resort_every = t.integer("resort_every", s.resort_every);
     t.require(s.resort_every >= 0, "resort_every", "must be >= 0 (steps; 0 = never)");
+    s.adapt_threads = t.boolean("adapt_threads", s.adapt_threads);
     t.finish();
   }
 

@@ -105,6 +105,9 @@ struct Scenario {
   // steps between re-sorts of the grains into memory order (0 = never; as LAMMPS' atom_modify
   // sort, whose default is 1000 steps too)
   std::int64_t resort_every = 1000;
+  // each step on as many of `threads` as make it fastest on this machine now
+  // (sim/thread_governor.hpp): a busy machine slows a run on more threads than it has free cores
+  bool adapt_threads = true;
   PeriodicBox box;  // [periodic]: the axes along which grains wrap, and their bounds
 
   std::vector<Material> materials;

@@ -108,8 +108,9 @@ REGOLITH_FLATTEN PassStats pair_rows(Particles& p, NeighbourList& list, const Pa
 // All rows: the slabs of the neighbour list in three colours, the slabs of one colour side by
 // side (no two write the same grain: neighbour_list.hpp), then the rows of the large grains.
 // Every grain receives its contributions in an order fixed by the list alone: bit-identical
-// results for any thread count. Slabs are handed out one at a time, so a thread that the
-// machine slows down takes fewer of them.
+// results for any thread count. Each thread takes the slabs of its own share of a colour first
+// (the same share of memory as in the other loops of the step), then helps the others
+// (core/work_ranges.hpp), so a thread that the machine slows down takes fewer of them.
 template <class Law>
 PassStats pair_pass(Particles& p, NeighbourList& list, const PassContext& ctx) {
   if (law_history_layout<Law>(list.history.layout()) != list.history.layout())
@@ -118,36 +119,38 @@ PassStats pair_pass(Particles& p, NeighbourList& list, const PassContext& ctx) {
   double max_ratio = 0;
   const long n_slabs = long(list.slab_count());
   const auto& large = list.large_slots();
+  const int threads = std::max(1, ctx.threads);
+  WorkRanges own[kPassWork];
+  WorkRanges* work = ctx.work ? ctx.work : own;
+  for (long colour = 0; colour < 3; ++colour)  // slabs colour, colour + 3, ...
+    work[colour].reset(std::uint32_t(std::max(0L, (n_slabs - colour + 2) / 3)), threads);
   // Each wait costs most when another process shares the cores (a thread waits for its
   // descheduled partner), so the pass waits only where it must: between colours, and before the
   // large grains if there are any; the region's end waits for the last colour.
   const bool any_large = !large.empty();
-#pragma omp parallel num_threads(std::max(1, ctx.threads)) reduction(+ : contacts) \
-    reduction(max : max_ratio)
+#pragma omp parallel num_threads(threads) reduction(+ : contacts) reduction(max : max_ratio)
   {
-    const auto slab = [&](long s) {
-      const std::uint32_t b = list.slab_start[s], e = list.slab_start[s + 1];
-      const PassStats st = pair_rows<Law>(p, list, ctx, list.slab_rows.data() + b, e - b);
-      contacts += st.contacts;
-      max_ratio = std::max(max_ratio, st.max_overlap_ratio);
-    };
-    for (long colour = 0; colour < 2; ++colour) {
-#pragma omp for schedule(dynamic, 1)
-      for (long s = colour; s < n_slabs; s += 3) slab(s);
-      // (the barrier here keeps colours apart)
+    const int t = omp_get_thread_num();
+    for (long colour = 0; colour < 3; ++colour) {
+      for (long u; (u = work[colour].next(t)) >= 0;) {
+        const long s = colour + 3 * u;
+        const std::uint32_t b = list.slab_start[s], e = list.slab_start[s + 1];
+        const PassStats st = pair_rows<Law>(p, list, ctx, list.slab_rows.data() + b, e - b);
+        contacts += st.contacts;
+        max_ratio = std::max(max_ratio, st.max_overlap_ratio);
+      }
+      // (the barrier keeps colours apart)
+      if (colour < 2 || any_large) {
+#pragma omp barrier
+      }
     }
     if (any_large) {
-#pragma omp for schedule(dynamic, 1)
-      for (long s = 2; s < n_slabs; s += 3) slab(s);
 #pragma omp single nowait
       {
         const PassStats st = pair_rows<Law>(p, list, ctx, large.data(), large.size());
         contacts += st.contacts;
         max_ratio = std::max(max_ratio, st.max_overlap_ratio);
       }
-    } else {
-#pragma omp for schedule(dynamic, 1) nowait
-      for (long s = 2; s < n_slabs; s += 3) slab(s);
     }
   }
   return {contacts, max_ratio};
@@ -344,7 +347,7 @@ REGOLITH_FLATTEN PassStats group_rows(Particles& p, const std::vector<Wall>& wal
   return st;
 }
 
-// A candidate list in fixed chunks of kWallChunk candidates, handed to the threads one at a time;
+// A candidate list in fixed chunks of kWallChunk candidates, shared out as the pair pass's slabs;
 // each chunk sums the force and torque on each of the n_walls walls it serves apart, and the
 // chunks' sums are added to sums[2 w], sums[2 w + 1] in chunk order: the same sums for any thread
 // count. A grain appears once per list, so the threads write disjoint grains.
@@ -363,14 +366,20 @@ PassStats split_wall_list(Particles& p, List& list, const PassContext& ctx, std:
   double max_ratio = 0;
   // A short list (a few thousand candidates: ~0.1 ms of work) runs on the calling thread: a
   // parallel region costs more than it saves, most of all when another process shares the cores.
-#pragma omp parallel for num_threads(std::max(1, ctx.threads)) schedule(dynamic, 1) \
-    reduction(+ : contacts) reduction(max : max_ratio) if (chunks >= kMinParallelChunks)
-  for (long c = 0; c < chunks; ++c) {
-    std::vector<ContactRecord>* rec = ctx.records ? &ctx.records[omp_get_thread_num()] : nullptr;
-    const std::size_t k0 = std::size_t(c) * kWallChunk, k1 = std::min(k0 + kWallChunk, k_count);
-    const PassStats st = rows(p, list, ctx, k0, k1, &part[stride * std::size_t(c)], rec);
-    contacts += st.contacts;
-    max_ratio = std::max(max_ratio, st.max_overlap_ratio);
+  const int threads = chunks >= kMinParallelChunks ? std::max(1, ctx.threads) : 1;
+  WorkRanges own;
+  WorkRanges& work = ctx.work ? ctx.work[0] : own;
+  work.reset(std::uint32_t(chunks), threads);
+#pragma omp parallel num_threads(threads) reduction(+ : contacts) reduction(max : max_ratio)
+  {
+    const int t = omp_get_thread_num();
+    std::vector<ContactRecord>* rec = ctx.records ? &ctx.records[t] : nullptr;
+    for (long c; (c = work.next(t)) >= 0;) {
+      const std::size_t k0 = std::size_t(c) * kWallChunk, k1 = std::min(k0 + kWallChunk, k_count);
+      const PassStats st = rows(p, list, ctx, k0, k1, &part[stride * std::size_t(c)], rec);
+      contacts += st.contacts;
+      max_ratio = std::max(max_ratio, st.max_overlap_ratio);
+    }
   }
   for (long c = 0; c < chunks; ++c)
     for (std::size_t s = 0; s < stride; ++s) sums[s] += part[stride * std::size_t(c) + s];
@@ -393,12 +402,12 @@ PassStats one_wall_pass(Particles& p, const Wall& wall, List& list, const PassCo
   return st;
 }
 
-// The analytic walls in chunks of kWallGrainChunk grain slots, handed to the threads one at a
-// time: chunk c takes the candidates of grains [c G, (c + 1) G) from every wall's list (each
-// ascends by grain), wall by wall, so a grain receives its walls' contributions in the order of
-// `ids` and no two threads write one grain, whichever wall; each chunk sums each wall's force
-// and torque apart, and the chunks' sums are added in chunk order: the same for any thread count.
-// One parallel region for all the walls (a region per wall, serial below 4,096 candidates,
+// The analytic walls in chunks of kWallGrainChunk grain slots, shared out as the pair pass's slabs
+// (core/work_ranges.hpp): chunk c takes the candidates of grains [c G, (c + 1) G) from every wall's
+// list (each ascends by grain), wall by wall, so a grain receives its walls' contributions in the
+// order of `ids` and no two threads write one grain, whichever wall; each chunk sums each wall's
+// force and torque apart, and the chunks' sums are added in chunk order: the same for any thread
+// count. One parallel region for all the walls (a region per wall, serial below 4,096 candidates,
 // left ~11% of a 2-thread step on one thread at 2e4 grains).
 constexpr std::uint32_t kWallGrainChunk = 1024;
 constexpr std::size_t kMinParallelWallCandidates = 1024;
@@ -416,9 +425,12 @@ PassStats wall_pass(Particles& p, const std::vector<Wall>& walls, const std::uin
   for (std::size_t q = 0; q < n_ids; ++q) candidates += lists[ids[q]].grain.size();
   std::int64_t contacts = 0;
   double max_ratio = 0;
-#pragma omp parallel for num_threads(std::max(1, ctx.threads)) schedule(dynamic, 1) \
-    reduction(+ : contacts) reduction(max : max_ratio) if (candidates >= kMinParallelWallCandidates)
-  for (long c = 0; c < chunks; ++c) {
+  const int threads = candidates >= kMinParallelWallCandidates ? std::max(1, ctx.threads) : 1;
+  WorkRanges own;
+  WorkRanges& work = ctx.work ? ctx.work[0] : own;
+  work.reset(std::uint32_t(chunks), threads);
+#pragma omp parallel num_threads(threads) reduction(+ : contacts) reduction(max : max_ratio)
+  for (long c; (c = work.next(omp_get_thread_num())) >= 0;) {
     const std::uint32_t g0 = std::uint32_t(c) * kWallGrainChunk;
     const std::uint32_t g1 = std::uint32_t(std::min<std::size_t>(n, g0 + kWallGrainChunk));
     for (std::size_t q = 0; q < n_ids; ++q) {

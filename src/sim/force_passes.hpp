@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "../core/work_ranges.hpp"
 #include "../granular/contact_law.hpp"
 #include "../granular/neighbour_list.hpp"
 #include "../granular/pair_geometry.hpp"
@@ -43,7 +44,11 @@ struct PassContext {
   PairSpace space;        // the pairs' geometry: nearest images along periodic axes
   std::vector<ContactRecord>* records = nullptr;  // per thread, or null: wall passes record there
   std::vector<Vec3>* wall_scratch = nullptr;      // the wall passes' per-chunk sums
+  // kPassWork of them, or null: the threads' shares of a pass's loops (core/work_ranges.hpp),
+  // reset by each pass
+  WorkRanges* work = nullptr;
 };
+inline constexpr int kPassWork = 3;
 
 // Grain-grain contacts over the neighbour list, added to the grains' forces and torques in an
 // order that does not depend on the thread count (slab colours: granular/neighbour_list.hpp).

@@ -47,6 +47,7 @@ SimulationSettings settings_for(const Scenario& s, const DerivedTimestep& d, int
   st.models = s.contact.models;
   st.max_overlap_ratio = s.max_overlap_ratio;
   st.resort_every = s.resort_every;
+  st.adapt_threads = s.adapt_threads;
   st.box = s.box;
   return st;
 }

@@ -15,7 +15,7 @@ namespace regolith {
 
 namespace {
 // Grains per chunk of the integration loops (a few microseconds of work each).
-constexpr int kGrainChunk = 4096;
+constexpr std::size_t kGrainChunk = 1024;
 }  // namespace
 
 Simulation::Simulation(Particles g, std::vector<Wall> w, std::vector<Material> materials,
@@ -45,7 +45,12 @@ Simulation::Simulation(Particles g, std::vector<Wall> w, std::vector<Material> m
   ctx_.pair_table = pair_table_.data();
   ctx_.n_materials = materials_.size();
   ctx_.dt = settings_.dt;
-  ctx_.threads = settings_.threads;
+  ctx_.threads = settings_.threads;  // until the governor picks another count
+  ctx_.work = work_.data();
+  ThreadGovernor::Config gc;
+  gc.max_threads = settings_.threads;
+  gc.adapt = settings_.adapt_threads;
+  governor_ = ThreadGovernor(gc);
   ctx_.bond_reach = bond_reach_;
   if (bond_reach_ > 0 && 2 * bond_reach_ >= settings_.skin)
     throw InputError("contact", "cohesion_range", std::to_string(max_range),
@@ -66,8 +71,7 @@ Simulation::Simulation(Particles g, std::vector<Wall> w, std::vector<Material> m
 }
 
 void Simulation::rebuild_wall_and_group_lists() {
-  rebuild_wall_lists(grains, walls, settings_.skin, wall_lists_, settings_.threads,
-                     history_layout());
+  rebuild_wall_lists(grains, walls, settings_.skin, wall_lists_, ctx_.threads, history_layout());
   rebuild_group_lists(groups_, wall_lists_, group_lists_);
 }
 
@@ -94,9 +98,9 @@ void Simulation::attach_bodies(std::unique_ptr<RigidBodies> bodies) {
 void Simulation::initialize() {
   move_walls();
   grains.wrap_into(settings_.box);
-  neighbours_.rebuild(grains, settings_.threads);
+  neighbours_.rebuild(grains, ctx_.threads);
   rebuild_wall_and_group_lists();
-  rebuild_mesh_lists(grains, walls, settings_.skin, mesh_lists_, settings_.threads);
+  rebuild_mesh_lists(grains, walls, settings_.skin, mesh_lists_, ctx_.threads);
   last_rebuild_time_ = time_;
   mark_body_poses();
   compute_forces();
@@ -126,6 +130,8 @@ double Simulation::body_wall_displacement() const {
 // One step, as data flows (leapfrog kick-drift-kick, as pkdgrav; thesis Sec. 1.3): a list of
 // named stages, each timed into the profile (core/profile.hpp).
 void Simulation::step() {
+  const auto start = Profile::Clock::now();
+  ctx_.threads = governor_.threads();
   const double dt = settings_.dt;
   const Motion motion = stage(Stage::kKickDrift, [&] { return kick_drift(dt); });
   if (bodies_) {
@@ -154,6 +160,7 @@ void Simulation::step() {
       << "%). The time step is too large for the stiffness or k_n too small for the speeds.";
     throw InstabilityError(m.str());
   }
+  governor_.after_step(std::chrono::duration<double>(Profile::Clock::now() - start).count());
 }
 
 // Half kick with the last forces, drift, and the forces reset to gravity for the coming pass,
@@ -172,19 +179,23 @@ Simulation::Motion Simulation::kick_drift(double dt) {
   const Vec3 g = settings_.gravity;
   double d2_max = 0, v2_max = 0;
   int finite = 1;
-#pragma omp parallel for num_threads(settings_.threads) schedule(static) \
-    reduction(max                                                        \
-              : d2_max, v2_max) reduction(min                            \
-                                          : finite)
-  for (std::size_t i = 0; i < n; ++i) {
-    v[i] += (h * grains.inv_mass[i]) * f[i];
-    w[i] += (h * grains.inv_inertia[i]) * t[i];  // solid sphere: isotropic, no gyroscopic term
-    x[i] += dt * v[i];
-    if (!x[i].allFinite()) finite = 0;
-    f[i] = grains.mass[i] * g;
-    t[i].setZero();
-    v2_max = std::max(v2_max, v[i].squaredNorm());
-    if (have_ref) d2_max = std::max(d2_max, (x[i] - ref[i]).squaredNorm());
+  // chunks of kGrainChunk slots, each thread its own share first (core/work_ranges.hpp)
+  grain_work_.reset(std::uint32_t((n + kGrainChunk - 1) / kGrainChunk), ctx_.threads);
+#pragma omp parallel num_threads(ctx_.threads) reduction(max                             \
+                                                         : d2_max, v2_max) reduction(min \
+                                                                                     : finite)
+  for (long c; (c = grain_work_.next(omp_get_thread_num())) >= 0;) {
+    const std::size_t i1 = std::min(n, std::size_t(c + 1) * kGrainChunk);
+    for (std::size_t i = std::size_t(c) * kGrainChunk; i < i1; ++i) {
+      v[i] += (h * grains.inv_mass[i]) * f[i];
+      w[i] += (h * grains.inv_inertia[i]) * t[i];  // solid sphere: isotropic, no gyroscopic term
+      x[i] += dt * v[i];
+      if (!x[i].allFinite()) finite = 0;
+      f[i] = grains.mass[i] * g;
+      t[i].setZero();
+      v2_max = std::max(v2_max, v[i].squaredNorm());
+      if (have_ref) d2_max = std::max(d2_max, (x[i] - ref[i]).squaredNorm());
+    }
   }
   if (!finite) {
     std::size_t bad = 0;
@@ -206,11 +217,14 @@ void Simulation::kick(double h) {
   Vec3* w = grains.spin.data();
   const Vec3* f = grains.force.data();
   const Vec3* t = grains.torque.data();
-#pragma omp parallel for num_threads(settings_.threads) schedule(dynamic, kGrainChunk)
-  for (std::size_t i = 0; i < n; ++i) {
-    v[i] += (h * grains.inv_mass[i]) * f[i];
-    w[i] +=
-        (h * grains.inv_inertia[i]) * t[i];  // solid sphere: isotropic inertia, no gyroscopic term
+  grain_work_.reset(std::uint32_t((n + kGrainChunk - 1) / kGrainChunk), ctx_.threads);
+#pragma omp parallel num_threads(ctx_.threads)
+  for (long c; (c = grain_work_.next(omp_get_thread_num())) >= 0;) {
+    const std::size_t i1 = std::min(n, std::size_t(c + 1) * kGrainChunk);
+    for (std::size_t i = std::size_t(c) * kGrainChunk; i < i1; ++i) {
+      v[i] += (h * grains.inv_mass[i]) * f[i];
+      w[i] += (h * grains.inv_inertia[i]) * t[i];  // solid sphere: isotropic, no gyroscopic term
+    }
   }
   for (std::size_t b = 0; bodies_ && b < bodies_->size(); ++b)
     bodies_->kick(b, h * body_force_[b], h * body_torque_[b]);
@@ -245,13 +259,13 @@ void Simulation::update_lists(double max_displacement) {
     // a grain wrapped across a periodic face jumped by a period: the wall and mesh lists, built
     // on positions, follow it
     if (grains.wrap_into(settings_.box)) wall_move = 2 * skin;
-    neighbours_.rebuild(grains, settings_.threads);
+    neighbours_.rebuild(grains, ctx_.threads);
     wall_list_drift_ += max_displacement;
     max_displacement = 0;
   }
   if (wall_list_drift_ + max_displacement + wall_move <= skin) return;
   rebuild_wall_and_group_lists();
-  rebuild_mesh_lists(grains, walls, skin, mesh_lists_, settings_.threads);
+  rebuild_mesh_lists(grains, walls, skin, mesh_lists_, ctx_.threads);
   // from here |x - x_now| <= d + d_now, d measured from the neighbour list's reference
   wall_list_drift_ = max_displacement;
   last_rebuild_time_ = time_;
@@ -286,7 +300,7 @@ void Simulation::wall_contacts(bool meshes) {
   if (!meshes) {
     diag_.wall_contacts = 0;
     contact_records_.clear();
-    if (record_contacts_) thread_records_.assign(settings_.threads, {});
+    if (record_contacts_) thread_records_.assign(ctx_.threads, {});
     // the analytic walls of no group, all in one pass (each grain's in wall order), then the
     // groups
     standalone_walls_.clear();
@@ -565,7 +579,7 @@ void Simulation::restore(const CheckpointState& s) {
   } else {
     // A bed reused under other walls: grain-grain history is kept, wall lists start afresh.
     rebuild_wall_and_group_lists();
-    rebuild_mesh_lists(grains, walls, settings_.skin, mesh_lists_, settings_.threads);
+    rebuild_mesh_lists(grains, walls, settings_.skin, mesh_lists_, ctx_.threads);
     wall_list_drift_ = neighbours_.max_displacement(grains);
     last_rebuild_time_ = time_;
     mark_body_poses();

@@ -2,6 +2,7 @@
 // `Simulation::step` reads top to bottom as the data flow of a step (docs: README, Architecture).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -20,6 +21,7 @@
 #include "../walls/wall_groups.hpp"
 #include "checkpoint_state.hpp"
 #include "force_passes.hpp"
+#include "thread_governor.hpp"
 
 namespace regolith {
 
@@ -37,6 +39,10 @@ struct SimulationSettings {
   std::int64_t resort_every = 0;
   // Periodic axes and their bounds (granular/pair_geometry.hpp); open space by default.
   PeriodicBox box;
+  // Run each step on as many of `threads` as the machine makes fastest (sim/thread_governor.hpp;
+  // scenarios default to true, simulation.adapt_threads). Off here, for fixed counts in tests and
+  // the benchmark.
+  bool adapt_threads = false;
 };
 
 // Per-step quantities computed in the force pass at no extra cost.
@@ -106,6 +112,13 @@ class Simulation {
   const SimulationSettings& settings() const { return settings_; }
   const StepDiagnostics& diagnostics() const { return diag_; }
   Profile& profile() { return profile_; }
+  // The threads each step ran on (sim/thread_governor.hpp), and another schedule for it (its
+  // max_threads is the settings' threads).
+  const ThreadGovernor& governor() const { return governor_; }
+  void set_thread_governor(ThreadGovernor::Config c) {
+    c.max_threads = settings_.threads;
+    governor_ = ThreadGovernor(c);
+  }
   const std::vector<PairParams>& pair_table() const { return pair_table_; }
   // The contact history the neighbour list keeps: the quantities of the sub-models in use.
   const HistoryLayout& history_layout() const { return neighbours_.history.layout(); }
@@ -176,6 +189,10 @@ class Simulation {
   std::vector<std::uint32_t> standalone_walls_;   // the analytic walls of no group, during a pass
   double bond_reach_ = 0;  // m, bound on how far beyond touching a cohesive bond holds
   PassContext ctx_{};      // the passes' shared inputs
+  // the threads' shares of the passes' loops (ctx_.work) and of the integration loops
+  std::array<WorkRanges, kPassWork> work_;
+  WorkRanges grain_work_;
+  ThreadGovernor governor_;  // the threads of each step (ctx_.threads)
   PairPass pair_pass_ = nullptr;
   WallPass wall_pass_ = nullptr;
   MeshPass mesh_pass_ = nullptr;

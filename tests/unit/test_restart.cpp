@@ -281,6 +281,32 @@ TEST(Determinism, BitIdenticalForAnyThreadCount) {
   EXPECT_LT(runs[0]->grains.position[400].z(), 0.03);
 }
 
+// A run whose thread count changes between steps (the governor of simulation.adapt_threads,
+// probing every step: 4, 2, 1, 4, ... threads) is the run on one thread, to the bit.
+TEST(Determinism, ThreadCountChangingBetweenStepsIsBitIdentical) {
+  const int n = 1500;
+  auto fixed = make(1, true, true);
+  auto changing = make(4, true, true);
+  ThreadGovernor::Config c;
+  c.adapt = true;
+  c.first_probe = 1;
+  c.period = 1;
+  c.window = 1;
+  changing->set_thread_governor(c);
+  for (int s = 0; s < n; ++s) {
+    fixed->step();
+    changing->step();
+  }
+  const auto& on = changing->governor().steps_on();
+  EXPECT_GT(on[1], n / 4);
+  EXPECT_GT(on[2], n / 4);
+  EXPECT_GT(on[4], n / 4);
+  expect_bit_identical(fixed->grains, changing->grains);
+  const BodyState a = fixed->bodies()->state(0), b = changing->bodies()->state(0);
+  EXPECT_EQ(std::memcmp(a.com.data(), b.com.data(), sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.spin.data(), b.spin.data(), sizeof(Vec3)), 0);
+}
+
 // The same with the grains re-sorted every 100 steps: the permutation depends on the positions
 // alone, so every thread count sorts alike and stays bit-identical, slot for slot.
 TEST(Determinism, BitIdenticalForAnyThreadCountAcrossResorts) {
