@@ -342,9 +342,8 @@ int run_scenario(const RunOptions& o) {
   if (!o.restart.empty()) {
     const CheckpointState c = read_checkpoint(o.restart);
     check_same_scenario(o, s, c, fingerprint);
-    if (c.threads != threads)
-      std::cerr << "warning: the checkpoint was written with " << c.threads << " thread(s); with "
-                << threads << " the restart is not bit-identical\n";
+    // (another thread count is no warning: results are bit-identical for any, and a run may
+    // change its count between steps, simulation.adapt_threads)
     bool walls_differ = false;
     for (const auto& w : c.walls)
       walls_differ = walls_differ || (w.state.history.size() > 0 &&

@@ -297,10 +297,13 @@ TEST(Determinism, ThreadCountChangingBetweenStepsIsBitIdentical) {
     fixed->step();
     changing->step();
   }
+  // each probe runs one step on each count, then one on the fastest: every count at least a
+  // quarter of the steps, less the first
   const auto& on = changing->governor().steps_on();
-  EXPECT_GT(on[1], n / 4);
-  EXPECT_GT(on[2], n / 4);
-  EXPECT_GT(on[4], n / 4);
+  EXPECT_GE(on[1], (n - 1) / 4);
+  EXPECT_GE(on[2], (n - 1) / 4);
+  EXPECT_GE(on[4], (n - 1) / 4);
+  EXPECT_EQ(on[1] + on[2] + on[4], n);
   expect_bit_identical(fixed->grains, changing->grains);
   const BodyState a = fixed->bodies()->state(0), b = changing->bodies()->state(0);
   EXPECT_EQ(std::memcmp(a.com.data(), b.com.data(), sizeof(Vec3)), 0);
