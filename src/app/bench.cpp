@@ -201,11 +201,12 @@ int command_bench(const BenchOptions& o) {
   }
   s.adapt_threads = o.adapt_threads;
   ProgressLine settle_line("settling bench bed", s.bed.settle_time_max, 2.0);
-  Setup setup = build_setup(s, o.threads, [&](double t, long long step, double ke, double thr) {
-    char extra[96];
-    std::snprintf(extra, sizeof extra, "KE/grain %.3g J (target %.3g)", ke, thr);
-    settle_line.update(t, step, s.bed.count, extra);
-  });
+  Setup setup =
+      build_setup(s, o.threads, [&](SettlePhase, double t, long long step, double ke, double thr) {
+        char extra[96];
+        std::snprintf(extra, sizeof extra, "KE/grain %.3g J (target %.3g)", ke, thr);
+        settle_line.update(t, step, s.bed.count, extra);
+      });
   settle_line.finish();
   Simulation& sim = *setup.sim;
   // untimed: warm up caches and lists, and let a bed settled on a stiffer spring relax

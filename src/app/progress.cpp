@@ -43,15 +43,18 @@ void ProgressLine::finish() {
   if (tty_ && printed_) std::fprintf(stderr, "\n");
 }
 
-BedProgress::BedProgress(double time_max_s, std::size_t grains)
-    : line_("settling bed", time_max_s, 2.0), time_max_(time_max_s), grains_(grains) {}
+BedProgress::BedProgress(double settle_time_max_s, double relax_time_max_s, std::size_t grains)
+    : line_("settling bed", settle_time_max_s, 2.0),
+      relax_time_max_(relax_time_max_s),
+      grains_(grains) {}
 
-void BedProgress::update(double t, long long step, double ke_per_grain, double target) {
-  if (t < last_t_) {  // the settled bed's relaxation on the run's spring has begun
+void BedProgress::update(SettlePhase phase, double t, long long step, double ke_per_grain,
+                         double target) {
+  if (phase != phase_) {  // the settled bed's relaxation on the run's spring has begun
     line_.finish();
-    line_ = ProgressLine("relaxing bed", time_max_, 2.0);
+    line_ = ProgressLine("relaxing bed", relax_time_max_, 2.0);
+    phase_ = phase;
   }
-  last_t_ = t;
   std::ostringstream e;
   e.precision(3);
   e << "KE/grain " << ke_per_grain << " J (target " << target << ")";

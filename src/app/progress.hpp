@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <string>
 
+#include "sim/setup.hpp"
+
 namespace regolith {
 
 class ProgressLine {
@@ -27,16 +29,17 @@ class ProgressLine {
 };
 
 // The progress of settling a bed and then relaxing it (build_setup's SettleProgress): one line
-// each, the second begun when the reported time goes back (the relaxation counts from 0).
+// each, its percentage of that phase's time bound (grains.bed.settle.time_max, relax_time_max).
 class BedProgress {
  public:
-  BedProgress(double time_max_s, std::size_t grains);
-  void update(double t, long long step, double ke_per_grain, double target);
+  BedProgress(double settle_time_max_s, double relax_time_max_s, std::size_t grains);
+  void update(SettlePhase phase, double t, long long step, double ke_per_grain, double target);
   void finish() { line_.finish(); }
 
  private:
   ProgressLine line_;
-  double time_max_, last_t_ = 0;
+  SettlePhase phase_ = SettlePhase::kSettling;
+  double relax_time_max_;
   std::size_t grains_;
 };
 

@@ -303,14 +303,17 @@ int run_scenario(const RunOptions& o) {
 
   std::cerr << "regolith: scenario '" << s.name << "' (" << s.path.string() << "), " << threads
             << " thread(s)\n";
-  BedProgress settle_line(s.bed.settle_time_max, s.bed.count);
-  Setup setup = build_setup(s, threads, [&](double t, long long step, double ke, double thr) {
-    if (const int signal = interrupt_signal()) {
-      settle_line.finish();
-      throw Interrupted{signal, {}};
-    }
-    settle_line.update(t, step, ke, thr);
-  });
+  BedProgress settle_line(s.bed.settle_time_max,
+                          s.bed.relax_time_max > 0 ? s.bed.relax_time_max : s.bed.settle_time_max,
+                          s.bed.count);
+  Setup setup = build_setup(
+      s, threads, [&](SettlePhase phase, double t, long long step, double ke, double thr) {
+        if (const int signal = interrupt_signal()) {
+          settle_line.finish();
+          throw Interrupted{signal, {}};
+        }
+        settle_line.update(phase, t, step, ke, thr);
+      });
   settle_line.finish();
   Simulation& sim = *setup.sim;
   if (s.bed.enabled)

@@ -264,8 +264,10 @@ BedRelaxation relax_bed(CheckpointState& bed, const std::vector<Wall>& still, co
       r.at_rest = measure();
       if (r.at_rest) break;  // before the progress call, as in the settling loop
       save_on_interrupt(file, relax, mark, [&] {
-        // the relaxation's own time, from 0: a caller sees the time go back and starts a new line
-        if (progress) progress(relax.time() - t0, relax.step_index(), r.ke_per_grain, ke_target);
+        // the relaxation's own time, from 0 (also when it resumes from a settling file)
+        if (progress)
+          progress(SettlePhase::kRelaxing, relax.time() - t0, relax.step_index(), r.ke_per_grain,
+                   ke_target);
       });
       file.save(relax, mark, false);
     }
@@ -622,7 +624,8 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
             if (settle.time() > std::min(mark.fall, 0.5 * s.bed.settle_time_max) && ke < threshold)
               break;
             save_on_interrupt(file, settle, mark, [&] {
-              if (progress) progress(settle.time(), settle.step_index(), ke, threshold);
+              if (progress)
+                progress(SettlePhase::kSettling, settle.time(), settle.step_index(), ke, threshold);
             });
             file.save(settle, mark, false);
           }

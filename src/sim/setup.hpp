@@ -12,10 +12,12 @@
 
 namespace regolith {
 
-// Called now and then while a bed settles: simulated time (s), step, kinetic energy per grain (J)
-// and the threshold it must fall below (J).
-using SettleProgress =
-    std::function<void(double time, long long step, double ke_per_grain, double threshold)>;
+// Called now and then while a bed settles, then while it relaxes on the run's spring: the phase,
+// the simulated time of that phase (s, from 0 at its start), the step, the kinetic energy per
+// grain (J) and the threshold it must fall below (J).
+enum class SettlePhase { kSettling, kRelaxing };
+using SettleProgress = std::function<void(SettlePhase phase, double time, long long step,
+                                          double ke_per_grain, double threshold)>;
 
 // How a freshly settled bed came back to rest on the run's spring (build_setup, after settling).
 struct BedRelaxation {

@@ -69,17 +69,12 @@ void expect_same_bed(const Particles& a, const Particles& b) {
   EXPECT_EQ(differing, 0u) << "of " << a.size() << " grains";
 }
 
-// A progress callback that throws `E` at its `n`th call in the given phase (the relaxation's
-// reported time starts again from 0).
+// A progress callback that throws `E` at its `n`th call in the given phase.
 template <typename E>
 SettleProgress stop_at(int n, bool relaxing, E e) {
   auto calls = std::make_shared<int>(0);
-  auto phase_relax = std::make_shared<bool>(false);
-  auto last_t = std::make_shared<double>(-1);
-  return [=](double t, long long, double, double) {
-    if (t < *last_t) *phase_relax = true;
-    *last_t = t;
-    if (*phase_relax == relaxing && ++*calls == n) throw e;
+  return [=](SettlePhase phase, double, long long, double, double) {
+    if ((phase == SettlePhase::kRelaxing) == relaxing && ++*calls == n) throw e;
   };
 }
 
