@@ -8,6 +8,9 @@ again gives byte-identical files; Python's standard library only):
   geometry/tagsam_head.obj        that mesh: the six surfaces given a wall thickness, revolved
   assets/bodies/osiris_rex.toml   the spacecraft: 1,280 kg (thesis), the inertia tensor of a
                                   box-and-panels model, one outer shell of the bus's size
+  assets/bodies/mascot.toml       Hayabusa2's MASCOT lander: ~10 kg, 0.3 x 0.3 x 0.2 m (ESA, JAXA),
+                                  a sharp or rounded box
+  geometry/mascot_box.obj, geometry/mascot_rounded.obj   those two boxes as closed meshes
 
 Every number that is not from the thesis or a cited page is marked ASSUMED here and in the files.
 
@@ -347,6 +350,112 @@ side = "outer"
 """
 
 
+# --- MASCOT (Hayabusa2's lander): a box, sharp or with rounded edges ---------------------------
+# ESA, "AIM MASCOT-2 Asteroid Lander Concept Design" (nebula.esa.int): MASCOT is "lightweight
+# (~10 kg) and compact (0.3 x 0.3 x 0.2 m3)"; JAXA's Hayabusa2 project gives the same cuboid and
+# mass. Thesis Ch. 6.2.1 calls it cube-shaped and gives no figures.
+MASCOT_MASS = 10.0  # kg
+MASCOT_SIZE = (0.30, 0.30, 0.20)  # m, x, y, z
+MASCOT_EDGE_RADIUS = 0.01  # m, of the rounded shape's edges and corners: ASSUMED
+MASCOT_ARC_SEGMENTS = 4  # per 45 degrees of a rounded edge
+
+
+def box_axis_nodes(h, r, k):
+    """Coordinates along one axis of the box grid, -h .. h: the flat part between -(h - r) and
+    h - r, and in each rounded band the points that map to the arc at angles 45 j / k degrees."""
+    hi = h - r
+    band = [hi + r * math.tan(math.radians(45.0 * j / k)) for j in range(1, k + 1)] if r > 0 else []
+    return [-x for x in reversed(band)] + [-hi, hi] + band
+
+
+def rounded_box_mesh(size, r, k):
+    """A closed box of the given size, centred at the origin, its edges and corners rounded with
+    radius r (r = 0: sharp, 12 triangles): each face's grid point p moves to the point of the
+    inner box q = clamp(p) plus r along p - q (the box is the inner box swept by a sphere)."""
+    h = [0.5 * s for s in size]
+    inner = [x - r for x in h]
+    nodes = [box_axis_nodes(h[a], r, k) for a in range(3)]
+    vertices, index, triangles = [], {}, []
+
+    def vertex(p):
+        key = tuple(round(c, 12) for c in p)
+        if key not in index:
+            q = [max(-inner[a], min(inner[a], p[a])) for a in range(3)]
+            d = [p[a] - q[a] for a in range(3)]
+            n = math.sqrt(sum(c * c for c in d))
+            index[key] = len(vertices)
+            vertices.append(tuple(q[a] + (r * d[a] / n if r > 0 else d[a]) for a in range(3)))
+        return index[key]
+
+    for axis in range(3):
+        for sign in (-1.0, 1.0):
+            u, v = (axis + 1) % 3, (axis + 2) % 3  # (u, v, axis) right-handed
+            grid = []
+            for x in nodes[u]:
+                row = []
+                for y in nodes[v]:
+                    p = [0.0, 0.0, 0.0]
+                    p[axis], p[u], p[v] = sign * h[axis], x, y
+                    row.append(vertex(p))
+                grid.append(row)
+            for i in range(len(nodes[u]) - 1):
+                for j in range(len(nodes[v]) - 1):
+                    a, b, c, d = grid[i][j], grid[i + 1][j], grid[i + 1][j + 1], grid[i][j + 1]
+                    # each cell cut along the diagonal that points away from the face's centre,
+                    # so that the mesh has the box's mirror symmetries (no products of inertia)
+                    xm = nodes[u][i] + nodes[u][i + 1]
+                    ym = nodes[v][j] + nodes[v][j + 1]
+                    cell = [(a, b, c), (a, c, d)] if xm * ym >= 0 else [(a, b, d), (b, c, d)]
+                    # outward: counter-clockwise seen from outside
+                    triangles += cell if sign > 0 else [(t[0], t[2], t[1]) for t in cell]
+    return vertices, triangles, mesh_volume(vertices, triangles)
+
+
+def mascot_preset(volume_box, volume_rounded, triangles_rounded):
+    a, b, c = MASCOT_SIZE
+    m = MASCOT_MASS
+    moments = (m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12)
+    return f"""# Hayabusa2's MASCOT lander as a body preset ([[bodies]] preset = "mascot"). Written by
+# tools/make_body_assets.py (edit the numbers there and run it again; a test checks that this
+# file is what it writes).
+#
+# Frame: origin at the box's centre, which is its centre of mass; x and y along the 0.3 m sides, z
+# along the 0.2 m side. Metres, kilograms.
+#
+# Size and mass: ESA, "AIM MASCOT-2 Asteroid Lander Concept Design" (nebula.esa.int): "~10 kg",
+# "0.3 x 0.3 x 0.2 m3"; JAXA's Hayabusa2 project gives the same. Thesis Ch. 6.2.1 calls it
+# cube-shaped. Grott et al. (2021, Planet. Space Sci. 200, 105200): released 41 m above Ryugu,
+# it fell for 5 min 51 s and bounced for ~11 min 3 s before it came to rest.
+# Inertia: no published tensor was found, so the moments are a uniform solid box's (ASSUMED):
+# m (b^2 + c^2) / 12 and so on.
+description = "Hayabusa2 MASCOT lander: ~10 kg, 0.3 x 0.3 x 0.2 m (ESA, JAXA); inertia of a uniform box (assumed)"
+mass = {g(m)}  # kg
+centre_of_mass = [0.0, 0.0, 0.0]  # m: the box's centre
+principal_moments = [{g(moments[0])}, {g(moments[1])}, {g(moments[2])}]  # kg m^2, uniform box (ASSUMED)
+default_shape = "box"
+
+# The sharp box, 12 triangles (geometry/mascot_box.obj, volume {g(volume_box)} m^3).
+[shapes.box]
+description = "geometry/mascot_box.obj: the 0.3 x 0.3 x 0.2 m box, sharp edges"
+
+[[shapes.box.walls]]
+name = "box"
+type = "mesh"
+file = "geometry/mascot_box.obj"
+
+# The same box with its edges and corners rounded, radius {g(MASCOT_EDGE_RADIUS)} m (ASSUMED), in
+# {MASCOT_ARC_SEGMENTS * 2} segments per quarter circle (geometry/mascot_rounded.obj, {triangles_rounded} triangles,
+# volume {g(volume_rounded)} m^3). The mass properties are the sharp box's.
+[shapes.rounded]
+description = "geometry/mascot_rounded.obj: the box with edges rounded to {g(1e3 * MASCOT_EDGE_RADIUS)} mm (assumed)"
+
+[[shapes.rounded.walls]]
+name = "box"
+type = "mesh"
+file = "geometry/mascot_rounded.obj"
+"""
+
+
 def write(path, text):
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, "w", newline="\n") as f:
@@ -366,6 +475,22 @@ def main(root):
     write(os.path.join(root, "geometry", "tagsam_head.obj"), obj_text(vertices, triangles, header))
     write(os.path.join(root, "assets", "bodies", "tagsam_head.toml"), head_preset())
     write(os.path.join(root, "assets", "bodies", "osiris_rex.toml"), spacecraft_preset())
+    box_v, box_t, box_vol = rounded_box_mesh(MASCOT_SIZE, 0.0, 1)
+    rnd_v, rnd_t, rnd_vol = rounded_box_mesh(MASCOT_SIZE, MASCOT_EDGE_RADIUS, MASCOT_ARC_SEGMENTS)
+    size = " x ".join(g(x) for x in MASCOT_SIZE)
+    for name, (v, t, vol), what in (
+            ("mascot_box", (box_v, box_t, box_vol), "sharp edges"),
+            ("mascot_rounded", (rnd_v, rnd_t, rnd_vol),
+             "edges and corners rounded, radius %s m (ASSUMED)" % g(MASCOT_EDGE_RADIUS))):
+        header = [
+            "MASCOT lander (Hayabusa2), closed mesh: assets/bodies/mascot.toml",
+            "written by tools/make_body_assets.py; metres; origin at the box's centre",
+            "%s m box, %s" % (size, what),
+            "%d vertices, %d triangles, volume %s m^3" % (len(v), len(t), g(vol)),
+        ]
+        write(os.path.join(root, "geometry", name + ".obj"), obj_text(v, t, header))
+    write(os.path.join(root, "assets", "bodies", "mascot.toml"),
+          mascot_preset(box_vol, rnd_vol, len(rnd_t)))
 
 
 if __name__ == "__main__":

@@ -286,5 +286,42 @@ TEST(BodyPresets, TagsamHeadMeshIsClosedWithThePrimitivesExtent) {
   EXPECT_LT(mp.volume, 3.14159 * radius * radius * height);
 }
 
+// MASCOT (assets/bodies/mascot.toml): its moments are those of the uniform solid its sharp box
+// mesh bounds (the divergence theorem at density mass / volume, to round-off), both meshes are
+// closed, and rounding the edges by 1 cm changes the box's moments by under 2% (the corners'
+// mass is what goes).
+TEST(BodyPresets, MascotIsAUniformTenKilogramBoxOfItsMesh) {
+  for (const char* shape : {"box", "rounded"}) {
+    SCOPED_TRACE(shape);
+    const Scenario s = load(std::string("mascot_") + shape, kHeader + R"(
+[[bodies]]
+name = "mascot"
+preset = "mascot"
+material = "aluminium"
+position = [0.0, 0.0, 0.5]
+shape = ")" + shape + "\"\n");
+    ASSERT_EQ(s.bodies.size(), 1u);
+    const BodySpec& b = s.bodies[0];
+    EXPECT_EQ(b.mass, 10.0);
+    EXPECT_LE((b.com - Vec3(0.0, 0.0, 0.5)).norm(), 1e-15);
+    const TriangleMesh box =
+        load_mesh(fs::path(REGOLITH_SOURCE_DIR) / "geometry" / "mascot_box.obj");
+    const TriangleMesh own = load_mesh(fs::path(REGOLITH_SOURCE_DIR) / "geometry" /
+                                       (std::string("mascot_") + shape + ".obj"));
+    EXPECT_TRUE(is_closed(own));
+    const double density = 10.0 / (0.3 * 0.3 * 0.2);  // kg/m^3
+    const MassProperties sharp = mass_properties(box, density);
+    EXPECT_NEAR(sharp.mass, 10.0, 1e-12);
+    const MassProperties mp = mass_properties(own, density);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(b.inertia(k, k), sharp.inertia_about_com(k, k), 1e-14);
+      EXPECT_NEAR(mp.inertia_about_com(k, k), b.inertia(k, k), 0.02 * b.inertia(k, k));
+      for (int l = 0; l < 3; ++l) {
+        if (l != k) EXPECT_NEAR(mp.inertia_about_com(k, l), 0.0, 1e-14);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace regolith

@@ -53,10 +53,42 @@ tool.ARRAY_MASS = saved
 close("box I_xx", ixx, tool.SPACECRAFT_MASS * (2.4 ** 2 + 3.2 ** 2) / 12)
 close("box I_zz", izz, tool.SPACECRAFT_MASS * (2.4 ** 2 + 2.4 ** 2) / 12)
 
+# MASCOT's boxes: closed (every edge in two triangles, once each way: outward, consistently
+# wound), the sharp box's volume exact, the rounded one's against the closed form of a box
+# swept by a sphere, V = a b c + 2 r (a b + b c + c a) + pi r^2 (a + b + c) + 4/3 pi r^3 (a, b, c
+# the inner box), to 2e-4: the arcs' chords cut (1 - sin t / t) = 6e-3 of the edge cylinders'
+# volume at t = pi/16, which is 1.3% of the whole.
+def closed(triangles):
+    edges = {}
+    for t in triangles:
+        for k in range(3):
+            e = (t[k], t[(k + 1) % 3])
+            edges[e] = edges.get(e, 0) + 1
+    return all(n == 1 and edges.get((b, a), 0) == 1 for (a, b), n in edges.items())
+
+
+size = tool.MASCOT_SIZE
+v, t, vol = tool.rounded_box_mesh(size, 0.0, 1)
+close("MASCOT box volume", vol, size[0] * size[1] * size[2], rel=1e-12)
+if len(t) != 12 or not closed(t):
+    failures.append("MASCOT box: %d triangles, closed %s" % (len(t), closed(t)))
+r = tool.MASCOT_EDGE_RADIUS
+v, t, vol = tool.rounded_box_mesh(size, r, tool.MASCOT_ARC_SEGMENTS)
+a, b, c = (x - 2 * r for x in size)
+close("MASCOT rounded box volume", vol,
+      a * b * c + 2 * r * (a * b + b * c + c * a) + math.pi * r * r * (a + b + c)
+      + 4.0 / 3.0 * math.pi * r ** 3, rel=2e-4)
+if not closed(t):
+    failures.append("MASCOT rounded box: not closed")
+far = max(max(abs(p[k]) - 0.5 * size[k] for k in range(3)) for p in v)
+if far > 1e-12:
+    failures.append("MASCOT rounded box reaches %g m beyond the box" % far)
+
 # The files in the repository are what the script writes now (deterministic, byte for byte).
 tool.main(scratch)
 for rel in ("geometry/tagsam_head.obj", "assets/bodies/tagsam_head.toml",
-            "assets/bodies/osiris_rex.toml"):
+            "assets/bodies/osiris_rex.toml", "assets/bodies/mascot.toml", "geometry/mascot_box.obj",
+            "geometry/mascot_rounded.obj"):
     with open(os.path.join(source, rel), "rb") as f:
         committed = f.read()
     with open(os.path.join(scratch, rel), "rb") as f:
