@@ -317,7 +317,9 @@ shape = ")" + shape + "\"\n");
       EXPECT_NEAR(b.inertia(k, k), sharp.inertia_about_com(k, k), 1e-14);
       EXPECT_NEAR(mp.inertia_about_com(k, k), b.inertia(k, k), 0.02 * b.inertia(k, k));
       for (int l = 0; l < 3; ++l) {
-        if (l != k) EXPECT_NEAR(mp.inertia_about_com(k, l), 0.0, 1e-14);
+        if (l != k) {
+          EXPECT_NEAR(mp.inertia_about_com(k, l), 0.0, 1e-14);
+        }
       }
     }
   }
