@@ -45,9 +45,7 @@ int export_bed(const ExportOptions& o) {
     from = "checkpoint " + o.checkpoint;
   } else {
     const int threads = o.threads > 0 ? o.threads : s.threads;
-    BedProgress settle_line(s.bed.settle_time_max,
-                            s.bed.relax_time_max > 0 ? s.bed.relax_time_max : s.bed.settle_time_max,
-                            s.bed.count);
+    BedProgress settle_line(s.bed);
     const Setup setup = build_setup(
         s, threads, [&](SettlePhase phase, double t, long long step, double ke, double thr) {
           if (const int signal = interrupt_signal()) {

@@ -43,10 +43,10 @@ void ProgressLine::finish() {
   if (tty_ && printed_) std::fprintf(stderr, "\n");
 }
 
-BedProgress::BedProgress(double settle_time_max_s, double relax_time_max_s, std::size_t grains)
-    : line_("settling bed", settle_time_max_s, 2.0),
-      relax_time_max_(relax_time_max_s),
-      grains_(grains) {}
+BedProgress::BedProgress(const BedSpec& bed)
+    : line_("settling bed", bed.settle_time_max, 2.0),
+      relax_time_max_(bed.relax_time_bound()),
+      grains_(bed.count) {}
 
 void BedProgress::update(SettlePhase phase, double t, long long step, double ke_per_grain,
                          double target) {

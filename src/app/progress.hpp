@@ -32,7 +32,7 @@ class ProgressLine {
 // each, its percentage of that phase's time bound (grains.bed.settle.time_max, relax_time_max).
 class BedProgress {
  public:
-  BedProgress(double settle_time_max_s, double relax_time_max_s, std::size_t grains);
+  explicit BedProgress(const BedSpec& bed);
   void update(SettlePhase phase, double t, long long step, double ke_per_grain, double target);
   void finish() { line_.finish(); }
 

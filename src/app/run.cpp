@@ -303,9 +303,7 @@ int run_scenario(const RunOptions& o) {
 
   std::cerr << "regolith: scenario '" << s.name << "' (" << s.path.string() << "), " << threads
             << " thread(s)\n";
-  BedProgress settle_line(s.bed.settle_time_max,
-                          s.bed.relax_time_max > 0 ? s.bed.relax_time_max : s.bed.settle_time_max,
-                          s.bed.count);
+  BedProgress settle_line(s.bed);
   Setup setup = build_setup(
       s, threads, [&](SettlePhase phase, double t, long long step, double ke, double thr) {
         if (const int signal = interrupt_signal()) {

@@ -51,6 +51,9 @@ struct BedSpec {
   double settle_stiffness_factor = 1.0;
   std::string save;  // path of the settled-bed checkpoint, reused if it matches
   std::uint64_t seed = 1;
+
+  // s, the bound on the relaxation on the run's spring
+  double relax_time_bound() const { return relax_time_max > 0 ? relax_time_max : settle_time_max; }
 };
 
 struct TimestepSpec {

@@ -651,10 +651,8 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
       const double relax_threshold = s.bed.settle_ke_per_grain > 0 || g_run == 0
                                          ? threshold
                                          : 1e-4 * mean_mass * g_run * mean_r;
-      const double relax_max =
-          s.bed.relax_time_max > 0 ? s.bed.relax_time_max : s.bed.settle_time_max;
-      out.relaxation = relax_bed(start, still, s, d, run_gravity, g, relax_threshold, relax_max,
-                                 progress, file, mark);
+      out.relaxation = relax_bed(start, still, s, d, run_gravity, g, relax_threshold,
+                                 s.bed.relax_time_bound(), progress, file, mark);
       const BedRelaxation& r = out.relaxation;
       std::fprintf(stderr,
                    "regolith: bed relaxed on the run's spring (k_n = %g N/m, dt = %g s) for %lld "
@@ -668,7 +666,7 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
                      "grains.bed.settle.relax_time_max = %g s of relaxation: it starts the run "
                      "with %g J of kinetic energy per grain (target %g) and the walls carrying "
                      "%g N of its %g N weight\n",
-                     relax_max, r.ke_per_grain, r.ke_target, r.wall_force, r.weight);
+                     s.bed.relax_time_bound(), r.ke_per_grain, r.ke_target, r.wall_force, r.weight);
       start.pairs.reference_position = start.particles.position;
       start.walls.clear();  // their slots are stale; the run rebuilds the wall lists
       start.meshes.clear();

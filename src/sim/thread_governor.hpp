@@ -79,11 +79,11 @@ class ThreadGovernor {
     std::int64_t total = 0;
     for (std::int64_t n : steps_on_) total += n;
     std::ostringstream s;
+    s.precision(3);
     s << "threads:";
     const char* sep = " ";
     for (int t = config_.max_threads; t >= 1 && total > 0; --t) {
       if (steps_on_[std::size_t(t)] == 0) continue;
-      s.precision(3);
       s << sep << t << " for " << 100.0 * double(steps_on_[std::size_t(t)]) / double(total) << "%";
       if (*sep == ' ') s << " of " << total << " steps";
       sep = ", ";
