@@ -96,7 +96,7 @@ set(REGOLITH_PUBLIC_HEADERS
     rigid/rigid_bodies.hpp rigid/thrusters.hpp
     sensors/imu.hpp
     sim/checkpoint_state.hpp sim/scenario_fingerprint.hpp sim/force_passes.hpp sim/recorders.hpp sim/setup.hpp
-    sim/thread_governor.hpp
+    sim/bounce.hpp sim/floor_contact.hpp sim/thread_governor.hpp
     sim/simulation.hpp sim/timestep.hpp sim/touchdown.hpp sim/touchdown_record.hpp
     walls/mesh.hpp walls/mesh_contact.hpp walls/mesh_grid.hpp walls/wall.hpp
     walls/wall_contacts.hpp walls/wall_groups.hpp)

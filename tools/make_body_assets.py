@@ -411,6 +411,42 @@ def rounded_box_mesh(size, r, k):
     return vertices, triangles, mesh_volume(vertices, triangles)
 
 
+def corner_down_rotation(size):
+    """Axis and angle (rad) of the least rotation that takes the corner (+a, +b, -c)/2 of a box
+    straight below its centre: u = corner / |corner| onto -z, about u x (-z)."""
+    a, b, c = size
+    u = (a / 2, b / 2, -c / 2)
+    n = math.sqrt(sum(x * x for x in u))
+    u = tuple(x / n for x in u)
+    axis = (-u[1], u[0], 0.0)  # u x (0, 0, -1)
+    m = math.hypot(axis[0], axis[1])
+    return tuple(x / m for x in axis), math.acos(-u[2])
+
+
+def mascot_attitudes():
+    """The four pre-impact attitudes of thesis Fig. 6.1, as [attitudes.NAME] tables."""
+    a, b, c = MASCOT_SIZE
+    axis, angle = corner_down_rotation(MASCOT_SIZE)
+    rows = [
+        ("flat", "a 0.3 x 0.3 m face first", (1.0, 0.0, 0.0), 0.0),
+        # the edge (y, z) = (-b, -c)/2 turned about x to straight below the centre
+        ("edge_parallel", "the edge along x (the motion) first, straight below the centre",
+         (1.0, 0.0, 0.0), math.atan2(b / 2, c / 2)),
+        # the edge (x, z) = (+a, -c)/2 turned about y to straight below the centre
+        ("edge_perpendicular", "the leading edge along y (across the motion) first, straight "
+         "below the centre", (0.0, 1.0, 0.0), math.atan2(a / 2, c / 2)),
+        ("corner", "the corner (+x, +y, -z) first, straight below the centre", axis, angle),
+    ]
+    out = []
+    for name, what, ax, an in rows:
+        out.append(f"""[attitudes.{name}]
+description = "{what}"
+rotation_axis = [{g(ax[0])}, {g(ax[1])}, {g(ax[2])}]
+rotation_angle = {g(an)}  # rad
+""")
+    return "\n".join(out)
+
+
 def mascot_preset(volume_box, volume_rounded, triangles_rounded):
     a, b, c = MASCOT_SIZE
     m = MASCOT_MASS
@@ -453,7 +489,11 @@ description = "geometry/mascot_rounded.obj: the box with edges rounded to {g(1e3
 name = "box"
 type = "mesh"
 file = "geometry/mascot_rounded.obj"
-"""
+
+# The pre-impact attitudes of thesis Fig. 6.1 ([[bodies]] attitude = "NAME"): rotations of this
+# frame for a motion along +x and the ground below (-z); a run turns them about z to the heading
+# of the body's initial velocity.
+{mascot_attitudes()}"""
 
 
 def write(path, text):

@@ -22,6 +22,7 @@
 #include "io/run_summary.hpp"
 #include "io/scenario_reader.hpp"
 #include "io/toml_writer.hpp"
+#include "sim/bounce.hpp"
 #include "sim/recorders.hpp"
 #include "sim/scenario_fingerprint.hpp"
 #include "sim/setup.hpp"
@@ -97,6 +98,49 @@ TouchdownProbe make_touchdown(const ProbeSpec& spec, const Scenario& s, const Se
       max_radius = std::max(max_radius, p.radius[i]);
   return TouchdownProbe(spec.name, make_probe(head, s, setup), spacecraft, joint, spec.speed_time,
                         std::int64_t(setup.bed_grains), max_radius, setup.sim->settings().dt);
+}
+
+// A bounce probe: the body, and the bed surface under it for the ejecta (none without bed
+// grains).
+BounceProbe make_bounce(const ProbeSpec& spec, const Scenario& s, const Setup& setup) {
+  int body = -1;
+  for (std::size_t b = 0; b < s.bodies.size(); ++b)
+    if (s.bodies[b].name == spec.body) body = int(b);
+  const Particles& p = setup.sim->grains;
+  double max_radius = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.id[i] >= 0 && p.id[i] < std::int64_t(setup.bed_grains))
+      max_radius = std::max(max_radius, p.radius[i]);
+  double surface = 0;
+  if (setup.bed_grains > 0) {
+    ProbeSpec under;
+    under.type = "penetration";
+    under.body = spec.body;
+    under.column_radius = spec.column_radius;
+    surface = make_probe(under, s, setup).surface_z;
+  }
+  return BounceProbe(spec.name, body, spec.quiet_time, std::int64_t(setup.bed_grains), surface,
+                     max_radius);
+}
+
+// A bounce probe's phases as a table, one line each (the quantities of bounce_summary).
+void print_bounces(std::ostream& out, const std::string& name, const std::vector<Bounce>& bs) {
+  out << "bounce '" << name << "': " << bs.size() << " contact phase(s)\n";
+  char line[320];
+  std::snprintf(line, sizeof line, "  %2s %10s %9s %10s %10s %7s %7s %7s %10s %11s %11s %8s\n", "#",
+                "touch [s]", "dur [s]", "|v_in| m/s", "|v_out|", "eCOR_v", "eCOR_n", "eCOR_E",
+                "pen. [m]", "work [J]", "grains [J]", "ejecta");
+  out << line;
+  for (std::size_t i = 0; i < bs.size(); ++i) {
+    const Bounce& b = bs[i];
+    std::snprintf(
+        line, sizeof line,
+        "  %2zu %10.4g %9.3g %10.4g %10.4g %7.4f %7.4f %7.4f %10.3g %11.4g %11.4g %8.0f\n", i + 1,
+        b.touch_time, b.duration(), b.velocity_in.norm(), b.velocity_out.norm(), b.speed_ratio(),
+        b.normal_ratio, b.energy_ratio(), b.penetration, b.work_on_ground, b.grain_energy_gain(),
+        b.ejecta_count);
+    out << line;
+  }
 }
 
 // A probe's summary in words, one quantity a line: "touchdown 'tag': peak ground force = 81 N
@@ -326,7 +370,12 @@ int run_scenario(const RunOptions& o) {
 
   std::vector<PenetrationProbe> probes;
   std::vector<TouchdownProbe> touchdowns;
+  std::vector<BounceProbe> bounces;
   for (const ProbeSpec& p : s.probes) {
+    if (p.type == "bounce") {
+      bounces.push_back(make_bounce(p, s, setup));
+      continue;
+    }
     if (p.type != "touchdown") {
       probes.push_back(make_probe(p, s, setup));
       continue;
@@ -364,6 +413,15 @@ int run_scenario(const RunOptions& o) {
       else
         std::cerr << "warning: " << o.restart << " holds no record of touchdown probe '" << t.name()
                   << "': its summary covers only the run from t = " << c.time << " s\n";
+    }
+    for (BounceProbe& b : bounces) {
+      const auto kept = std::find_if(c.bounce_probes.begin(), c.bounce_probes.end(),
+                                     [&](const auto& r) { return r.name == b.name(); });
+      if (kept != c.bounce_probes.end())
+        b.restore(kept->state);
+      else
+        std::cerr << "warning: " << o.restart << " holds no record of bounce probe '" << b.name()
+                  << "': its table covers only the run from t = " << c.time << " s\n";
     }
     if (o.restart_new_file) {
       restart_suffix = "_from_step_" + std::to_string(c.step);
@@ -427,6 +485,7 @@ int run_scenario(const RunOptions& o) {
     CheckpointState c = sim.checkpoint(s.resolved_toml);
     c.fingerprint = fingerprint;
     for (const TouchdownProbe& t : touchdowns) c.probes.push_back({t.name(), t.record()});
+    for (const BounceProbe& b : bounces) c.bounce_probes.push_back({b.name(), b.record()});
     write_checkpoint(ckpt_path, c);
     checkpoint_written = true;
     last_ckpt = Clock::now();
@@ -434,6 +493,7 @@ int run_scenario(const RunOptions& o) {
   auto emit = [&](std::int64_t k) {
     ScopedStage st(sim.profile(), Stage::kOutput);
     for (TouchdownProbe& t : touchdowns) t.observe(sim);  // every step, before a checkpoint
+    for (BounceProbe& b : bounces) b.observe(sim);
     // every sample the sensors closed in the step, before a checkpoint keeps their state
     for (std::size_t m = 0; m < sim.sensor_samples().size(); ++m) {
       for (const ImuSample& sample : sim.sensor_samples()[m])
@@ -531,8 +591,19 @@ int run_scenario(const RunOptions& o) {
   std::vector<SummaryGroup> summaries;
   for (const TouchdownProbe& t : touchdowns)
     summaries.push_back(touchdown_summary(t.name(), t.summary(sim)));
+  for (const BounceProbe& b : bounces) {
+    const std::vector<Bounce>& table = b.record().bounces;
+    summaries.push_back(bounce_summary(b.name(), sim.bodies()->spec(b.body()).name, table));
+    write_summary_table_csv(fs::path(o.out_dir) / (stem + "_" + b.name() + ".csv"),
+                            summaries.back());
+  }
   if (!summaries.empty()) write_run_summary(h5, summaries);
-  for (const SummaryGroup& g : summaries) print_summary(std::cout, g);
+  for (const SummaryGroup& g : summaries)
+    if (g.kind != "bounce") print_summary(std::cout, g);
+  for (const BounceProbe& b : bounces) print_bounces(std::cout, b.name(), b.record().bounces);
+  if (sim.skipped_steps() > 0)
+    std::cerr << "regolith: ballistic skip: " << sim.skipped_steps() << " of " << steps
+              << " steps moved the bodies alone (grains at rest, bodies clear of them)\n";
   if (sim.governor().max_threads() > 1)
     std::cerr << "regolith: " << sim.governor().report() << "\n";
   if (o.profile) {

@@ -93,7 +93,7 @@ struct Grid {
       }
     g.lo = lo;
     const double max_cells = 8.0 * static_cast<double>(n_grid) + 1000.0;
-    double size = cell_size;
+    double size = cell_size > 0 ? cell_size : 1.0;  // m (no grains: any size will do)
     for (;;) {
       double cells = 1;
       for (int a = 0; a < 3; ++a) {

@@ -81,8 +81,8 @@ ProbeSpec read_touchdown_probe(TableReader& p, const Scenario& s) {
   ps.name = p.string("name", "touchdown");
   require_output_name(p, "name", ps.name);
   for (const ProbeSpec& other : s.probes)
-    p.require(other.type != "touchdown" || other.name != ps.name, "name",
-              "another touchdown probe has the name '" + ps.name + "' (it names /summary/NAME)");
+    p.require((other.type != "touchdown" && other.type != "bounce") || other.name != ps.name,
+              "name", "another probe has the name '" + ps.name + "' (it names /summary/NAME)");
   auto body = [&](const char* key) {
     const std::string name = p.string(key);
     int found = -1;
@@ -111,6 +111,28 @@ ProbeSpec read_touchdown_probe(TableReader& p, const Scenario& s) {
   ps.column_radius = p.number("column_radius", 0.0);
   p.require(ps.column_radius >= 0, "column_radius",
             "must be >= 0 (m); 0 = the head's walls' largest extent");
+  p.finish();
+  return ps;
+}
+
+// A [[probes]] entry of type "bounce" (sim/bounce.hpp): the contact phases of a dynamic body.
+ProbeSpec read_bounce_probe(TableReader& p, const Scenario& s) {
+  ProbeSpec ps;
+  ps.type = "bounce";
+  ps.name = p.string("name", "bounce");
+  require_output_name(p, "name", ps.name);
+  for (const ProbeSpec& other : s.probes)
+    p.require((other.type != "touchdown" && other.type != "bounce") || other.name != ps.name,
+              "name", "another probe has the name '" + ps.name + "' (it names /summary/NAME)");
+  ps.body = p.string("body");
+  bool found = false;
+  for (const auto& b : s.bodies) found = found || b.name == ps.body;
+  p.require(found, "body", "no dynamic [[bodies]] entry has this name");
+  ps.quiet_time = p.number("quiet_time", ps.quiet_time);
+  p.require(ps.quiet_time > 0, "quiet_time", "must be > 0 (s)");
+  ps.column_radius = p.number("column_radius", 0.0);
+  p.require(ps.column_radius >= 0, "column_radius",
+            "must be >= 0 (m); 0 = the body's walls' largest extent");
   p.finish();
   return ps;
 }
@@ -520,6 +542,19 @@ Wall read_wall(TableReader t, const Scenario& s, std::size_t index,
   if (t.has_table("motion")) w.motion = read_motion(t.table("motion"));
   if (w.shape == WallShape::kPlane && w.motion.kind == MotionKind::kRotation)
     t.require(false, "motion", "an infinite plane cannot rotate; use a rectangle");
+  // a rigid floor or slope for bodies (sim/floor_contact.hpp)
+  w.body_contact = t.boolean("body_contact", false);
+  if (w.body_contact) {
+    t.require(w.shape == WallShape::kPlane, "body_contact",
+              "only a plane stops bodies (their closed meshes' vertices against it)");
+    t.require(w.motion.kind == MotionKind::kFixed, "body_contact",
+              "a plane that stops bodies must be fixed (no [walls.motion])");
+    // (absent: "auto", not written into the resolved scenario, whose k_n = "auto" is the contact's)
+    if (t.has("body_k_n") && t.number_or_auto("body_k_n", w.body_k_n))
+      t.require(w.body_k_n > 0, "body_k_n", "must be > 0 (N/m) or \"auto\"");
+  } else {
+    t.require(!t.has("body_k_n"), "body_k_n", "is for a plane with body_contact = true");
+  }
   t.finish();
   return w;
 }
@@ -595,6 +630,7 @@ struct BodyPreset {
   const toml::array* walls = nullptr;       // into *root
   std::string material;                     // the scenario material of every preset wall
   Vec3 position = Vec3::Zero();             // m, world position of the preset frame's origin
+  Mat3 rotation = Mat3::Identity();         // world from preset frame (attitude or rotation_*)
 };
 
 // A [[bodies]] entry as read before the walls: its mass properties from meshes come later.
@@ -644,6 +680,33 @@ void read_mass_properties(TableReader& b, BodySpec& bs, bool all) {
     }
     check_inertia(b, bs.inertia, "inertia");
   }
+}
+
+// The rotation of a preset body (world from preset frame): `attitude = "NAME"`, one of the
+// preset's [attitudes.NAME] rotations (given for motion along +x), turned about z so that +x
+// goes along the horizontal part of the body's initial velocity (along +x if it has none); or
+// `rotation_axis` and `rotation_angle` (rad) as a mesh wall's; or none.
+Mat3 read_preset_rotation(TableReader& b, TableReader& preset,
+                          const std::vector<std::string>& attitudes, const std::string& name,
+                          const std::filesystem::path& file, const Vec3& velocity) {
+  const bool rotated = b.has("rotation_axis") || b.has("rotation_angle");
+  if (!b.has("attitude")) return rotated ? read_rotation(b) : Mat3::Identity().eval();
+  b.require(!rotated, "attitude", "give attitude or rotation_axis and rotation_angle, not both");
+  const std::string a = b.string("attitude");
+  if (std::find(attitudes.begin(), attitudes.end(), a) == attitudes.end()) {
+    std::string list;
+    for (const std::string& k : attitudes) list += (list.empty() ? "" : ", ") + k;
+    b.require(false, "attitude",
+              "the preset \"" + name + "\" (" + file.string() + ") has no such attitude (" +
+                  (list.empty() ? std::string("it names none") : "attitudes: " + list) + ")" +
+                  did_you_mean(a, attitudes));
+  }
+  TableReader one = preset.table("attitudes").table(a);
+  const Mat3 r = read_rotation(one);
+  const double heading = std::hypot(velocity.x(), velocity.y()) > 0
+                             ? std::atan2(velocity.y(), velocity.x())
+                             : 0.0;  // rad, of the motion about z
+  return Eigen::AngleAxisd(heading, Vec3::UnitZ()).toRotationMatrix() * r;
 }
 
 // `preset = "NAME"` of a [[bodies]] entry: assets/bodies/NAME.toml (found as material presets
@@ -709,6 +772,20 @@ void read_body_preset(TableReader& b, PendingBody& pb, const Scenario& s,
     p.walls_key = "walls";
     p.walls = (*p.root)["walls"].as_array();
   }
+  // named attitudes ([attitudes.NAME]: a rotation of the preset frame, the motion along +x)
+  std::vector<std::string> attitudes;
+  if (pr.has_table("attitudes")) {
+    TableReader at = pr.table("attitudes");
+    attitudes = at.keys();
+    for (const std::string& k : attitudes) {
+      TableReader one = at.table(k);
+      one.string("description", "");
+      read_rotation(one);  // (checked here, used below)
+      one.finish();
+    }
+    at.finish();
+  }
+  p.rotation = read_preset_rotation(b, pr, attitudes, name, file, pb.spec.velocity);
   pr.finish();
   if (p.walls == nullptr || p.walls->empty())
     throw InputError(file.string(), p.walls_key, "", "a body preset needs at least one wall");
@@ -722,11 +799,14 @@ void read_body_preset(TableReader& b, PendingBody& pb, const Scenario& s,
               "a body preset gives the mass properties; override them with mass, "
               "centre_of_mass, inertia or principal_moments");
     read_mass_properties(b, pb.spec, false);  // the scenario's override the preset's
-    pb.spec.com += p.position;
+    pb.spec.com = p.position + p.rotation * pb.spec.com;
+    pb.spec.inertia = p.rotation * pb.spec.inertia * p.rotation.transpose();
   }
   // the resolved scenario names no preset: the body's mass properties as numbers, and its walls
   // (add_preset_walls) as [[walls]] entries of the body
-  for (const char* k : {"preset", "shape", "position", "material", "principal_moments"}) b.erase(k);
+  for (const char* k : {"preset", "shape", "position", "material", "principal_moments", "attitude",
+                        "rotation_axis", "rotation_angle"})
+    b.erase(k);
   if (!pb.kinematic) {
     b.set("mass", pb.spec.mass);
     b.set("centre_of_mass", toml::array{pb.spec.com.x(), pb.spec.com.y(), pb.spec.com.z()});
@@ -777,6 +857,29 @@ PendingBody read_body(TableReader b, std::size_t index, const Scenario& s,
   return pb;
 }
 
+// Turns a preset wall's directions by R (world from preset frame), in the keys that give them:
+// a rectangle's or disk's normal and u_axis, a cylinder's or cone's axis, a mesh's rotation
+// (composed with its own).
+void rotate_wall_keys(toml::table& w, const std::string& type, const Mat3& R,
+                      const std::string& key, const std::string& file) {
+  TableReader t(w, key, file);
+  auto turn = [&](const char* k, const Vec3& fallback) {
+    const Vec3 v = R * t.vec3(k, fallback);
+    w.insert_or_assign(k, toml::array{v.x(), v.y(), v.z()});
+  };
+  if (type == "rectangle" || type == "disk") {
+    turn("normal", Vec3::UnitZ());
+    if (type == "rectangle") turn("u_axis", Vec3::UnitX());
+  } else if (type == "cylinder" || type == "cone") {
+    turn("axis", Vec3::UnitZ());
+  } else if (type == "mesh") {
+    const Eigen::AngleAxisd turned(R * read_rotation(t));
+    const Vec3 axis = turned.axis();
+    w.insert_or_assign("rotation_axis", toml::array{axis.x(), axis.y(), axis.z()});
+    w.insert_or_assign("rotation_angle", turned.angle());
+  }
+}
+
 // The walls of the preset bodies, after the scenario's [[walls]]: each read as the [[walls]]
 // entry naming its body would be, named BODY_WALL (a '/' is not allowed in output names), of the
 // scenario's material, moved by the body's `position`. A mesh file is found from the preset's
@@ -818,9 +921,10 @@ void add_preset_walls(Scenario& s, const std::vector<PendingBody>& pending,
       else if (w.contains(at) || type != "mesh")
         origin = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());  // read_wall says why
       if (!std::isnan(origin.x())) {
-        origin += p.position;
+        origin = p.position + p.rotation * origin;
         w.insert_or_assign(at, toml::array{origin.x(), origin.y(), origin.z()});
       }
+      if (!p.rotation.isIdentity(0.0)) rotate_wall_keys(w, type, p.rotation, key, file);
       Wall wall = read_wall(TableReader(w, key, file), s, s.walls.size(), assets, group_names);
       for (const Wall& other : s.walls)
         if (other.name == wall.name)
@@ -1224,6 +1328,9 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
     s.resort_every = t.integer("resort_every", s.resort_every);
     t.require(s.resort_every >= 0, "resort_every", "must be >= 0 (steps; 0 = never)");
     s.adapt_threads = t.boolean("adapt_threads", s.adapt_threads);
+    s.ballistic_skip = t.boolean("ballistic_skip", s.ballistic_skip);
+    s.ballistic_grain_speed = t.number("ballistic_grain_speed", s.ballistic_grain_speed);
+    t.require(s.ballistic_grain_speed > 0, "ballistic_grain_speed", "must be > 0 (m/s)");
     t.finish();
   }
 
@@ -1391,7 +1498,11 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
   for (TableReader t : top.tables("thrusters"))
     s.thrusters.push_back(read_thruster(t, s.thrusters.size(), s));
 
-  {
+  // A run of bodies on planes that stop them needs no grains (a lander test on a rigid floor).
+  const bool floor_only =
+      !s.bodies.empty() &&
+      std::any_of(s.walls.begin(), s.walls.end(), [](const Wall& w) { return w.body_contact; });
+  if (!floor_only || top.has_table("grains")) {
     TableReader g = top.table("grains");
     if (g.has("checkpoint")) {
       s.grains_checkpoint = g.string("checkpoint");
@@ -1473,7 +1584,7 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
       s.grains.push_back(gs);
     }
     if (g.has("fixed_below")) s.fixed_below = g.number("fixed_below");
-    g.require(s.bed.enabled || !s.grains.empty() || !s.grains_checkpoint.empty() ||
+    g.require(floor_only || s.bed.enabled || !s.grains.empty() || !s.grains_checkpoint.empty() ||
                   !s.file_grains.empty(),
               "bed",
               "no grains: give [grains.bed], [[grains.list]], grains.checkpoint or grains.file");
@@ -1501,10 +1612,14 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
   for (TableReader p : top.tables("probes")) {
     ProbeSpec ps;
     ps.type = p.string("type");
-    p.require(ps.type == "penetration" || ps.type == "touchdown", "type",
-              "unknown probe (known: penetration, touchdown)");
+    p.require(ps.type == "penetration" || ps.type == "touchdown" || ps.type == "bounce", "type",
+              "unknown probe (known: penetration, touchdown, bounce)");
     if (ps.type == "touchdown") {
       s.probes.push_back(read_touchdown_probe(p, s));
+      continue;
+    }
+    if (ps.type == "bounce") {
+      s.probes.push_back(read_bounce_probe(p, s));
       continue;
     }
     p.require(p.has("grain") != p.has("body"), "grain",

@@ -77,7 +77,7 @@ struct OutputSpec {
 };
 
 struct ProbeSpec {
-  std::string type;          // "penetration" or "touchdown"
+  std::string type;          // "penetration", "touchdown" or "bounce"
   std::string grain;         // penetration: name of a [[grains.list]] entry, or
   std::string body;          // name of a dynamic [[bodies]] entry
   double column_radius = 0;  // m, bed surface measured within this distance of the grain's axis
@@ -90,6 +90,9 @@ struct ProbeSpec {
   // surface_z given: the bed surface (m), not measured (a run without a bed needs it)
   bool surface_given = false;
   double surface_z = 0;
+  // bounce (sim/bounce.hpp): body, name, and how long the contact force stays zero before a
+  // contact phase ends
+  double quiet_time = 0.1;  // s
 };
 
 struct Scenario {
@@ -111,6 +114,10 @@ struct Scenario {
   // each step on as many of `threads` as make it fastest on this machine now
   // (sim/thread_governor.hpp): a busy machine slows a run on more threads than it has free cores
   bool adapt_threads = true;
+  // steps with the grains at rest and every body clear of them move the bodies alone
+  // (Simulation::ballistic_clear): grains count as at rest below this speed (m/s)
+  bool ballistic_skip = false;
+  double ballistic_grain_speed = 1e-3;
   PeriodicBox box;  // [periodic]: the axes along which grains wrap, and their bounds
 
   std::vector<Material> materials;

@@ -12,6 +12,11 @@ void BodyRecord::serialize(StateArchive& ar) {
   ar.field("contact_torque", contact_torque, "N m");
   ar.field("position_at_rebuild", com_at_rebuild, "m");
   ar.field("rotation_at_rebuild", rotation_at_rebuild, "1");
+  // (absent without a plane that stops bodies, and in checkpoints written before them)
+  if (ar.reading() ? ar.has("floor_contacts") : !floor_history.empty()) {
+    ArchiveGroup g(ar, "floor_contacts");
+    serialize_history(ar, floor_history);
+  }
 }
 
 void CheckpointState::serialize(StateArchive& ar) {
@@ -21,6 +26,8 @@ void CheckpointState::serialize(StateArchive& ar) {
   std::int64_t thread_count = threads;
   ar.field("threads", thread_count, "1");
   threads = int(thread_count);
+  if (!ar.reading() || ar.has("last_grain_speed"))
+    ar.field("last_grain_speed", last_grain_speed, "m/s");
   if (ar.reading() ? ar.has("fingerprint") : !fingerprint.parts.empty()) {
     ArchiveGroup g(ar, "fingerprint");
     fingerprint.serialize(ar);
@@ -48,6 +55,7 @@ void CheckpointState::serialize(StateArchive& ar) {
   if (!ar.reading() || ar.has("sensors")) serialize_named(ar, "sensors", sensors);
   // nor one written before the touchdown probe: its record starts afresh (run.cpp warns)
   if (!ar.reading() || ar.has("probes")) serialize_named(ar, "probes", probes);
+  if (!ar.reading() || ar.has("bounce_probes")) serialize_named(ar, "bounce_probes", bounce_probes);
 }
 
 void write_checkpoint(const std::filesystem::path& path, const CheckpointState& state) {

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "../walls/mesh_contact.hpp"
 #include "../walls/wall_contacts.hpp"
 #include "../walls/wall_groups.hpp"
+#include "bounce.hpp"
 #include "scenario_fingerprint.hpp"
 #include "touchdown_record.hpp"
 
@@ -32,6 +34,8 @@ struct BodyRecord {
   // the pose at the last rebuild of the body's walls' lists, from which their trigger follows
   Vec3 com_at_rebuild = Vec3::Zero();           // m
   Mat3 rotation_at_rebuild = Mat3::Identity();  // since t = 0
+  // the contact history against each plane that stops bodies, in wall order (sim/floor_contact.hpp)
+  std::vector<ContactHistory> floor_history;
 
   void serialize(StateArchive& ar);
 };
@@ -41,6 +45,10 @@ struct CheckpointState {
   std::int64_t step = 0;
   std::string scenario_toml;  // the resolved scenario the state belongs to
   int threads = 1;            // thread count the run used (bit identity needs the same)
+  // m/s, the largest grain speed at the last step that moved the grains (the ballistic skip's
+  // test: Simulation::ballistic_clear); absent in older checkpoints (then infinity: no skip
+  // before the first step)
+  double last_grain_speed = std::numeric_limits<double>::infinity();
   // /fingerprint: the scenario the run was started under (a restart under another is refused);
   // no parts in a settled bed's checkpoint and in checkpoints written before it was recorded
   ScenarioFingerprint fingerprint;
@@ -63,6 +71,8 @@ struct CheckpointState {
   std::vector<Named<ImuState>> sensors;   // /sensors/NAME (absent in older checkpoints)
   // /probes/NAME: what each touchdown probe has seen so far (absent in older checkpoints)
   std::vector<Named<TouchdownRecord>> probes;
+  // /bounce_probes/NAME: what each bounce probe has seen (absent in older checkpoints)
+  std::vector<Named<BounceRecord>> bounce_probes;
 
   void serialize(StateArchive& ar);
 };

@@ -9,6 +9,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "sim/bounce.hpp"
 #include "sim/touchdown.hpp"
 
 namespace regolith {
@@ -128,6 +129,14 @@ Recorder sensor(const char* name, const char* unit, const char* meaning,
           sample};
 }
 
+// A bounce probe's quantity: one value per contact phase, at the end of the run.
+Recorder bounce(const char* name, const char* unit, Shape shape, const char* meaning,
+                Sampled (*value)(const Bounce&)) {
+  Recorder r{name, unit, shape, Source::kBounce, Sampling::kRunEnd, meaning};
+  r.bounce = value;
+  return r;
+}
+
 // A touchdown probe's summary quantity: one scalar per probe, at the end of the run.
 Recorder summary(const char* name, const char* unit, const char* meaning,
                  double (*value)(const TouchdownSummary&), NumberType type = NumberType::kFloat64) {
@@ -190,7 +199,8 @@ std::vector<Recorder> make_registry() {
           [](Ctx c, std::size_t b) -> Sampled { return c.bodies().velocity(b); }),
       row("body_spin", "rad/s", kVector, S::kBody, "angular velocity of the body",
           [](Ctx c, std::size_t b) -> Sampled { return c.bodies().spin(b); }),
-      row("body_contact_force", "N", kVector, S::kBody, "force of the grains on the body",
+      row("body_contact_force", "N", kVector, S::kBody,
+          "force of the grains (and of planes that stop bodies) on the body",
           [](Ctx c, std::size_t b) -> Sampled { return c.diag().body_force[b]; }),
       row("body_contact_force_magnitude", "N", kScalar, S::kBody,
           "magnitude of the force of the grains on the body (the ground force)",
@@ -215,6 +225,18 @@ std::vector<Recorder> make_registry() {
                 spec.gravity ? Vec3(spec.mass * c.sim.settings().gravity) : Vec3::Zero();
             const Vec3 thrust = c.bodies().thrust_force(b, c.sim.time());
             return Vec3(c.sim.body_force()[b] - c.diag().body_force[b] - gravity - thrust);
+          }),
+      row("body_floor_force", "N", kVector, S::kBodyWithFloors,
+          "force of the planes that stop bodies on the body (part of body_contact_force)",
+          [](Ctx c, std::size_t b) -> Sampled { return c.diag().body_floor_force[b]; }),
+      row("body_floor_overlap", "m", kScalar, S::kBodyWithFloors,
+          "depth of the body's deepest mesh vertex below a plane that stops it (negative: its "
+          "height above the nearest such plane)",
+          [](Ctx c, std::size_t b) -> Sampled {
+            double d = -std::numeric_limits<double>::infinity();
+            for (const FloorContact& fc : c.sim.floor_contacts())
+              if (std::size_t(fc.body) == b) d = std::max(d, fc.overlap);
+            return d;
           }),
       row("body_thrust_force", "N", kVector, S::kBodyWithThrusters,
           "force of the body's thrusters on now (world axes)",
@@ -306,6 +328,66 @@ std::vector<Recorder> make_registry() {
       summary("bed_surface_height", "m",
               "z of the undisturbed bed surface under the head (the penetration probe's)",
               [](const TouchdownSummary& s) { return s.surface_z; }),
+
+      // thesis Sec. 6.2.1 (eCOR); definitions: sim/bounce.hpp, docs/scenarios.md
+      bounce("touch_time", "s", kScalar, "first step with contact force",
+             [](const Bounce& b) -> Sampled { return b.touch_time; }),
+      bounce("leave_time", "s", kScalar,
+             "last step with contact force before it stayed zero for quiet_time (NaN: the run "
+             "ended in contact)",
+             [](const Bounce& b) -> Sampled { return b.leave_time; }),
+      bounce("duration", "s", kScalar, "leave_time - touch_time",
+             [](const Bounce& b) -> Sampled { return b.duration(); }),
+      bounce("velocity_in", "m/s", kVector, "velocity of the centre of mass before first touch",
+             [](const Bounce& b) -> Sampled { return b.velocity_in; }),
+      bounce("spin_in", "rad/s", kVector, "angular velocity before first touch",
+             [](const Bounce& b) -> Sampled { return b.spin_in; }),
+      bounce("velocity_out", "m/s", kVector,
+             "velocity of the centre of mass after the last contact",
+             [](const Bounce& b) -> Sampled { return b.velocity_out; }),
+      bounce("spin_out", "rad/s", kVector, "angular velocity after the last contact",
+             [](const Bounce& b) -> Sampled { return b.spin_out; }),
+      bounce("ecor_speed", "1", kScalar, "eCOR as the speed ratio |v_out| / |v_in|",
+             [](const Bounce& b) -> Sampled { return b.speed_ratio(); }),
+      bounce("ecor_normal", "1", kScalar,
+             "normal eCOR -v_out.n / v_in.n, n against gravity (+z without)",
+             [](const Bounce& b) -> Sampled { return b.normal_ratio; }),
+      bounce("ecor_energy", "1", kScalar,
+             "eCOR from the total kinetic energy, sqrt(E_out / E_in), E = M v^2/2 + w.I w/2",
+             [](const Bounce& b) -> Sampled { return b.energy_ratio(); }),
+      bounce("kinetic_energy_in", "J", kScalar, "E_in: translational + rotational",
+             [](const Bounce& b) -> Sampled { return b.energy_in; }),
+      bounce("kinetic_energy_out", "J", kScalar, "E_out: translational + rotational",
+             [](const Bounce& b) -> Sampled { return b.energy_out; }),
+      bounce("body_energy_loss", "J", kScalar,
+             "the body's kinetic + potential energy before first touch less after the contact",
+             [](const Bounce& b) -> Sampled { return b.body_energy_loss(); }),
+      bounce("work_on_ground", "J", kScalar,
+             "work the body did on the grains and planes: -integral of (F.v + T.w) dt of its "
+             "contact force and torque over the phase",
+             [](const Bounce& b) -> Sampled { return b.work_on_ground; }),
+      bounce("grain_energy_gain", "J", kScalar,
+             "the grains' kinetic + potential energy after the contact less at first touch",
+             [](const Bounce& b) -> Sampled { return b.grain_energy_gain(); }),
+      bounce("dissipated_or_stored", "J", kScalar,
+             "work_on_ground - grain_energy_gain: dissipated in the contacts or held in their "
+             "springs",
+             [](const Bounce& b) -> Sampled { return b.work_on_ground - b.grain_energy_gain(); }),
+      bounce("peak_force", "N", kScalar, "largest magnitude of the contact force on the body",
+             [](const Bounce& b) -> Sampled { return b.peak_force; }),
+      bounce("penetration", "m", kScalar,
+             "deepest the body's lowest point went below its height at first touch",
+             [](const Bounce& b) -> Sampled { return b.penetration; }),
+      bounce("ejecta_count", "1", kScalar,
+             "bed grains above the surface under the first touch by more than the largest bed "
+             "radius, moving up, after the contact",
+             [](const Bounce& b) -> Sampled { return b.ejecta_count; }),
+      bounce("ejecta_mass", "kg", kScalar, "their mass",
+             [](const Bounce& b) -> Sampled { return b.ejecta_mass; }),
+      bounce("ejecta_mean_speed", "m/s", kScalar, "their mean speed",
+             [](const Bounce& b) -> Sampled { return b.ejecta_mean_speed; }),
+      bounce("ejecta_max_speed", "m/s", kScalar, "their largest speed",
+             [](const Bounce& b) -> Sampled { return b.ejecta_max_speed; }),
   };
 }
 
@@ -324,6 +406,7 @@ Family family_of(Source s) {
     case Source::kBody:
     case Source::kBodyWithJoints:
     case Source::kBodyWithThrusters:
+    case Source::kBodyWithFloors:
       return Family::kBody;
     case Source::kPrismaticJoint:
     case Source::kSpringJoint:
@@ -334,6 +417,7 @@ Family family_of(Source s) {
     case Source::kGrainProbe:
     case Source::kSensor:  // not a time-series source
     case Source::kTouchdown:
+    case Source::kBounce:
       break;
   }
   return Family::kProbe;
@@ -389,6 +473,11 @@ bool applies(Source s, Ctx c, std::size_t i) {
       return std::any_of(t.begin(), t.end(),
                          [&](const ThrusterSpec& th) { return std::size_t(th.body) == i; });
     }
+    case Source::kBodyWithFloors: {
+      const auto& f = c.sim.floor_contacts();
+      return std::any_of(f.begin(), f.end(),
+                         [&](const FloorContact& fc) { return std::size_t(fc.body) == i; });
+    }
     case Source::kPrismaticJoint:
       return c.bodies().joints()[i].kind == JointKind::kPrismatic;
     case Source::kSpringJoint:
@@ -416,6 +505,8 @@ const char* source_text(Source s) {
       return "each dynamic body NAME, in a run with joints";
     case Source::kBodyWithThrusters:
       return "each dynamic body NAME with thrusters";
+    case Source::kBodyWithFloors:
+      return "each dynamic body NAME with closed meshes, in a run with a plane that stops bodies";
     case Source::kPrismaticJoint:
       return "each prismatic joint NAME";
     case Source::kSpringJoint:
@@ -426,6 +517,8 @@ const char* source_text(Source s) {
       return "each sensor NAME";
     case Source::kTouchdown:
       return "each touchdown probe NAME";
+    case Source::kBounce:
+      return "each bounce probe NAME, one value per contact phase";
     case Source::kNamedGrain:
       return "each named grain NAME of [[grains.list]]";
     case Source::kGrainProbe:
@@ -449,6 +542,10 @@ const char* type_text(NumberType t) {
 }
 
 }  // namespace
+
+double body_lowest_point(const Simulation& sim, int body) {
+  return lowest_point(sim, body);
+}
 
 double penetration(const Simulation& sim, const PenetrationProbe& p) {
   if (p.body >= 0) return p.surface_z - lowest_point(sim, p.body);
@@ -501,7 +598,22 @@ SummaryGroup touchdown_summary(const std::string& probe, const TouchdownSummary&
       {{"head", summary.head}, {"spacecraft", summary.spacecraft}, {"joint", summary.joint}}};
   for (const Recorder& r : registered_recorders())
     if (r.source == Source::kTouchdown)
-      g.values.push_back({r.name, r.unit, r.meaning, r.type, r.summary(summary)});
+      g.values.push_back({r.name, r.unit, r.meaning, r.type, r.summary(summary), 0, 0, {}});
+  return g;
+}
+
+SummaryGroup bounce_summary(const std::string& probe, const std::string& body,
+                            const std::vector<Bounce>& bounces) {
+  SummaryGroup g{probe, "bounce", {}, {{"body", body}}};
+  for (const Recorder& r : registered_recorders()) {
+    if (r.source != Source::kBounce) continue;
+    SummaryValue v{r.name, r.unit, r.meaning, r.type, 0, int(r.shape), bounces.size(), {}};
+    for (const Bounce& b : bounces) {
+      const Sampled s = r.bounce(b);
+      for (int c = 0; c < s.width; ++c) v.array.push_back(s.v[std::size_t(c)]);
+    }
+    g.values.push_back(std::move(v));
+  }
   return g;
 }
 

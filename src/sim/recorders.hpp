@@ -27,6 +27,7 @@ enum class Source {
   kBody,
   kBodyWithJoints,     // each dynamic body, in a run with joints
   kBodyWithThrusters,  // each dynamic body that carries a thruster
+  kBodyWithFloors,     // each dynamic body that a plane stops (sim/floor_contact.hpp)
   kPrismaticJoint,
   kSpringJoint,  // each prismatic joint with a hysteretic spring
   kProbe,
@@ -34,6 +35,7 @@ enum class Source {
   kNamedGrain,  // each [[grains.list]] grain with a name
   kSensor,      // each [[sensors]] entry, at the sensor's own rate
   kTouchdown,   // each touchdown probe, at the end of the run (sim/touchdown.hpp)
+  kBounce,      // each contact phase of a bounce probe, at the end of the run (sim/bounce.hpp)
 };
 
 // When it is sampled: once, when the run file is created; with every snapshot
@@ -51,10 +53,14 @@ struct PenetrationProbe {
   double surface_z = 0;     // m, mean top of the 10 highest bed grains in the column under it
 };
 
+// m: height of the lowest point of a body's walls (z).
+double body_lowest_point(const Simulation& sim, int body);
+
 // m: depth of the probe's lowest point below its bed surface (negative above it).
 double penetration(const Simulation& sim, const PenetrationProbe& p);
 
 struct TouchdownSummary;  // sim/touchdown.hpp
+struct Bounce;            // sim/bounce.hpp
 
 // A [[grains.list]] grain with a name (an impactor, an intruder), followed at row cadence.
 struct NamedGrain {
@@ -94,6 +100,7 @@ struct Recorder {
   Sampled (*sample)(const RecordContext&, std::size_t instance) = nullptr;  // other sources
   Sampled (*sensor)(const ImuSample&) = nullptr;                            // source kSensor
   double (*summary)(const TouchdownSummary&) = nullptr;                     // source kTouchdown
+  Sampled (*bounce)(const Bounce&) = nullptr;                               // source kBounce
 };
 
 // Every registered recorder, in output order.
@@ -111,6 +118,10 @@ std::vector<SensorStream> sensor_streams(const Simulation& sim);
 
 // A touchdown probe's summary as the touchdown recorders write it (/summary/NAME), in their order.
 SummaryGroup touchdown_summary(const std::string& probe, const TouchdownSummary& summary);
+// A bounce probe's table as the bounce recorders write it (/summary/NAME: one array per
+// quantity, a value per contact phase), in their order; body names the body.
+SummaryGroup bounce_summary(const std::string& probe, const std::string& body,
+                            const std::vector<Bounce>& bounces);
 
 // The time series of one run: every row recorder once per instance of its source, grouped by
 // what they describe (the run, then each wall, each body, each joint, each named grain, each

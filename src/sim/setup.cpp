@@ -48,6 +48,8 @@ SimulationSettings settings_for(const Scenario& s, const DerivedTimestep& d, int
   st.max_overlap_ratio = s.max_overlap_ratio;
   st.resort_every = s.resort_every;
   st.adapt_threads = s.adapt_threads;
+  st.ballistic_skip = s.ballistic_skip;
+  st.ballistic_grain_speed = s.ballistic_grain_speed;
   st.box = s.box;
   return st;
 }
@@ -331,6 +333,7 @@ std::string speed_warnings(const std::vector<InitialSpeed>& speeds, const Derive
                            const TimestepInputs& in) {
   std::ostringstream o;
   o.precision(4);
+  if (d.typical_mass == 0) return "";  // no grains: k_n holds no grain impact
   for (const InitialSpeed& v : speeds) {
     // (a relative margin: k_n of Eq. 1.13 gives back v_max only to rounding)
     if (!(v.speed > d.design_speed * (1 + 1e-9))) continue;

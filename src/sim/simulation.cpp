@@ -93,6 +93,44 @@ void Simulation::attach_bodies(std::unique_ptr<RigidBodies> bodies) {
     w.inv_mass = 1.0 / b.mass;
     body_reach_[w.body] = std::max(body_reach_[w.body], (w.origin0 - b.com).norm() + w.extent());
   }
+  diag_.body_floor_force.assign(nb, Vec3::Zero());
+  attach_floors();
+}
+
+// A contact for each dynamic body with closed meshes and each plane that stops bodies: the
+// vertices of the body's meshes, and the pair's law (the body's first mesh's material against
+// the plane's) at the plane's body_k_n or at the stiffness derived for the body.
+void Simulation::attach_floors() {
+  floors_.clear();
+  const std::size_t n_mat = materials_.size();
+  for (std::size_t b = 0; bodies_ && b < bodies_->size(); ++b) {
+    const BodySpec& spec = bodies_->spec(b);
+    std::vector<Vec3> vertices;
+    int material = -1;
+    for (const Wall& w : walls) {
+      if (w.body != int(b) || w.shape != WallShape::kMesh || !w.mesh->closed) continue;
+      if (material < 0) material = w.material;
+      for (const Vec3& x : w.mesh->mesh.vertices)
+        vertices.push_back(w.origin0 + w.frame0 * x - spec.com);
+    }
+    if (vertices.empty()) continue;
+    double size = 0;
+    for (const Vec3& v : vertices) size = std::max(size, v.norm());
+    for (std::size_t p = 0; p < walls.size(); ++p) {
+      const Wall& plane = walls[p];
+      if (!plane.body_contact) continue;
+      FloorContact fc;
+      fc.body = int(b);
+      fc.wall = int(p);
+      const PairParams& pair = pair_table_[std::size_t(material) * n_mat + plane.material];
+      const double k =
+          plane.body_k_n > 0 ? plane.body_k_n : floor_stiffness(spec.mass, pair, settings_.dt);
+      fc.params = scaled_pair_params(pair, k);
+      fc.vertices = vertices;
+      fc.size = size;
+      floors_.push_back(std::move(fc));
+    }
+  }
 }
 
 void Simulation::initialize() {
@@ -130,10 +168,16 @@ double Simulation::body_wall_displacement() const {
 // One step, as data flows (leapfrog kick-drift-kick, as pkdgrav; thesis Sec. 1.3): a list of
 // named stages, each timed into the profile (core/profile.hpp).
 void Simulation::step() {
+  if (ballistic_clear()) {
+    ballistic_step();
+    return;
+  }
+  grain_box_valid_ = false;
   const auto start = Profile::Clock::now();
   ctx_.threads = governor_.threads();
   const double dt = settings_.dt;
   const Motion motion = stage(Stage::kKickDrift, [&] { return kick_drift(dt); });
+  last_grain_speed_ = motion.max_speed;
   if (bodies_) {
     stage(Stage::kBodies, [&] { bodies_->drift(dt); });
     stage(Stage::kHardStops, [&] { bodies_->apply_hard_stops(); });
@@ -161,6 +205,64 @@ void Simulation::step() {
     throw InstabilityError(m.str());
   }
   governor_.after_step(std::chrono::duration<double>(Profile::Clock::now() - start).count());
+}
+
+// The ballistic skip: a lander's hop between contacts on a low-gravity body lasts minutes
+// (MASCOT's ~11 minutes of bounces on Ryugu), millions of steps of a bed that is at rest. While
+// the grains are at rest (every one slower than ballistic_grain_speed at the last step that moved
+// them) and every dynamic body is clear of them (its walls' bounding sphere farther from the
+// grains' extent than the skin plus a grain diameter), a step moves the bodies alone: gravity,
+// thrusters, joints and planes that stop bodies act, the grains keep their state, forces and
+// lists, and the walls of prescribed motion must be fixed (else they would pass the waiting
+// grains). It is safe in that no grain can touch a body over a skipped step: the clearance
+// exceeds what a body moves in a step by far, and the test runs every step, so the grains move
+// again (their lists rebuilt on their triggers) before a body comes within the skin. What it
+// leaves out is the bed's own slow motion below the speed bound: grains creeping, or ejecta
+// slower than it still in flight, wait where they are until the body comes back.
+bool Simulation::ballistic_clear() {
+  if (!settings_.ballistic_skip || !bodies_ || grains.size() == 0) return false;
+  if (!(last_grain_speed_ < settings_.ballistic_grain_speed)) return false;
+  for (const Wall& w : walls)
+    if (w.body < 0 && w.motion.kind != MotionKind::kFixed) return false;
+  double r_max = 0;
+  if (!grain_box_valid_) {
+    grain_box_.setEmpty();
+    for (std::size_t i = 0; i < grains.size(); ++i) {
+      grain_box_.extend(Vec3(grains.position[i] - Vec3::Constant(grains.radius[i])));
+      grain_box_.extend(Vec3(grains.position[i] + Vec3::Constant(grains.radius[i])));
+      r_max = std::max(r_max, grains.radius[i]);
+    }
+    grain_box_valid_ = true;
+    grain_r_max_ = r_max;
+  }
+  const double margin = settings_.skin + 2 * grain_r_max_;
+  for (std::size_t b = 0; b < bodies_->size(); ++b)
+    if (!(grain_box_.exteriorDistance(bodies_->com(b)) - body_reach_[b] > margin)) return false;
+  return true;
+}
+
+// One step of the bodies alone (the ballistic skip): their leapfrog with the forces of
+// sum_body_forces, the grains' share of them zero.
+void Simulation::ballistic_step() {
+  const double dt = settings_.dt, h = 0.5 * dt;
+  for (std::size_t b = 0; b < bodies_->size(); ++b)
+    bodies_->kick(b, h * body_force_[b], h * body_torque_[b]);
+  bodies_->drift(dt);
+  bodies_->apply_hard_stops();
+  time_ += dt;
+  ++step_index_;
+  move_walls();
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    if (walls[w].body >= 0) {
+      diag_.wall_force[w].setZero();
+      diag_.wall_torque[w].setZero();
+    }
+  std::fill(diag_.body_contacts.begin(), diag_.body_contacts.end(), 0);
+  sum_body_forces();
+  for (std::size_t b = 0; b < bodies_->size(); ++b)
+    bodies_->kick(b, h * body_force_[b], h * body_torque_[b]);
+  if (!sensors_.empty()) sense();
+  ++skipped_steps_;
 }
 
 // Half kick with the last forces, drift, and the forces reset to gravity for the coming pass,
@@ -393,6 +495,18 @@ void Simulation::sum_body_forces() {
         diag_.body_force[b] + (spec.gravity ? spec.mass * settings_.gravity : Vec3::Zero().eval());
     body_torque_[b] = diag_.body_torque[b];
   }
+  for (Vec3& f : diag_.body_floor_force) f.setZero();
+  for (FloorContact& fc : floors_) {
+    const std::size_t b = std::size_t(fc.body);
+    floor_contact_pass(fc, walls[fc.wall], bodies_->com(b), bodies_->rotation(b),
+                       bodies_->velocity(b), bodies_->spin(b), 1.0 / bodies_->spec(b).mass,
+                       bodies_->inertia_world(b).inverse(), settings_.dt);
+    diag_.body_floor_force[b] += fc.force;
+    diag_.body_force[b] += fc.force;
+    diag_.body_torque[b] += fc.torque;
+    body_force_[b] += fc.force;
+    body_torque_[b] += fc.torque;
+  }
   bodies_->add_thruster_forces(time_, diag_.body_force, body_force_, body_torque_);
   bodies_->add_joint_forces(body_force_, body_torque_, settings_.dt);
 }
@@ -473,6 +587,7 @@ CheckpointState Simulation::checkpoint(const std::string& scenario_toml) const {
   s.step = step_index_;
   s.scenario_toml = scenario_toml;
   s.threads = settings_.threads;
+  s.last_grain_speed = last_grain_speed_;
   s.particles = grains;
   s.skin = settings_.skin;
   s.last_rebuild_time = last_rebuild_time_;
@@ -484,10 +599,13 @@ CheckpointState Simulation::checkpoint(const std::string& scenario_toml) const {
   }
   for (std::size_t g = 0; g < groups_.size(); ++g)
     s.groups.push_back({walls[groups_[g].walls.front()].name, group_lists_[g]});
-  for (std::size_t k = 0; bodies_ && k < bodies_->size(); ++k)
-    s.bodies.push_back({bodies_->spec(k).name,
-                        {bodies_->state(k), body_force_[k], body_torque_[k], diag_.body_force[k],
-                         diag_.body_torque[k], body_com_ref_[k], body_rot_ref_[k]}});
+  for (std::size_t k = 0; bodies_ && k < bodies_->size(); ++k) {
+    BodyRecord r{bodies_->state(k),    body_force_[k],   body_torque_[k],  diag_.body_force[k],
+                 diag_.body_torque[k], body_com_ref_[k], body_rot_ref_[k], {}};
+    for (const FloorContact& fc : floors_)
+      if (fc.body == int(k)) r.floor_history.push_back(fc.history);
+    s.bodies.push_back({bodies_->spec(k).name, std::move(r)});
+  }
   for (std::size_t j = 0; bodies_ && j < bodies_->joints().size(); ++j)
     s.joints.push_back({bodies_->joints()[j].name, bodies_->joint_state(j)});
   for (const Imu& imu : sensors_) s.sensors.push_back({imu.spec().name, imu.state});
@@ -528,6 +646,9 @@ bool Simulation::restore_lists_and_bodies(const CheckpointState& s) {
     diag_.body_torque[k] = b.contact_torque;
     body_com_ref_[k] = b.com_at_rebuild;
     body_rot_ref_[k] = b.rotation_at_rebuild;
+    std::size_t f = 0;  // this body's floors, in order (a checkpoint without them: none begun)
+    for (FloorContact& fc : floors_)
+      if (fc.body == int(k) && f < b.floor_history.size()) fc.history = b.floor_history[f++];
   }
   for (std::size_t j = 0; j < nj; ++j) {
     if (s.joints[j].name != bodies_->joints()[j].name) return false;
@@ -543,6 +664,7 @@ void Simulation::restore(const CheckpointState& s) {
   grains = s.particles;  // in the checkpoint's slot order
   index_ids();
   time_ = s.time;
+  last_grain_speed_ = s.last_grain_speed;
   step_index_ = s.step;
   last_rebuild_time_ = s.last_rebuild_time;
   wall_list_drift_ = s.wall_list_drift;

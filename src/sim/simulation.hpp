@@ -2,8 +2,10 @@
 // `Simulation::step` reads top to bottom as the data flow of a step (docs: README, Architecture).
 #pragma once
 
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -20,6 +22,7 @@
 #include "../walls/wall_contacts.hpp"
 #include "../walls/wall_groups.hpp"
 #include "checkpoint_state.hpp"
+#include "floor_contact.hpp"
 #include "force_passes.hpp"
 #include "thread_governor.hpp"
 
@@ -43,6 +46,11 @@ struct SimulationSettings {
   // scenarios default to true, simulation.adapt_threads). Off here, for fixed counts in tests and
   // the benchmark.
   bool adapt_threads = false;
+  // The ballistic skip (simulation.ballistic_skip; Simulation::ballistic_clear): a step in which
+  // every grain is slower than ballistic_grain_speed (m/s) and every dynamic body is clear of
+  // the grains moves the bodies alone, the grains waiting at rest.
+  bool ballistic_skip = false;
+  double ballistic_grain_speed = 1e-3;
 };
 
 // Per-step quantities computed in the force pass at no extra cost.
@@ -55,6 +63,7 @@ struct StepDiagnostics {
   std::vector<Vec3> body_force;             // N, grains' contact force on each rigid body
   std::vector<Vec3> body_torque;            // N m, grains' contact torque about its centre of mass
   std::vector<std::int64_t> body_contacts;  // grain contacts with overlap on each rigid body
+  std::vector<Vec3> body_floor_force;       // N, of the planes that stop bodies (in body_force)
 };
 
 class Simulation {
@@ -95,6 +104,11 @@ class Simulation {
   std::size_t slot_of(std::int64_t id) const;
 
   double kinetic_energy() const;  // J, translational + rotational, grains and bodies
+  // Steps the ballistic skip made (bodies alone), since the start or the restart.
+  std::int64_t skipped_steps() const { return skipped_steps_; }
+  // m/s, the largest grain speed at the last step that moved the grains (the skip's test; kept
+  // in the checkpoint so that a restart skips where the straight run does)
+  double last_grain_speed() const { return last_grain_speed_; }
   // Bytes held by each part of the state (capacity, not size), for the benchmark's breakdown.
   std::vector<std::pair<std::string, std::size_t>> memory_breakdown() const;
   const RigidBodies* bodies() const { return bodies_.get(); }
@@ -107,6 +121,9 @@ class Simulation {
   // contact_records() then holds those of the last pass, in wall order, then grain order.
   void set_contact_recording(bool on) { record_contacts_ = on; }
   const std::vector<ContactRecord>& contact_records() const { return contact_records_; }
+  // Each dynamic body's contact with each plane that stops bodies (sim/floor_contact.hpp), body
+  // by body, planes in wall order: its law and its state at the last pass.
+  const std::vector<FloorContact>& floor_contacts() const { return floors_; }
   double time() const { return time_; }
   std::int64_t step_index() const { return step_index_; }
   const SimulationSettings& settings() const { return settings_; }
@@ -147,6 +164,9 @@ class Simulation {
   void pair_contacts();
   void wall_contacts(bool meshes);
   void sum_body_forces();
+  void attach_floors();
+  bool ballistic_clear();  // whether this step may move the bodies alone
+  void ballistic_step();
   void compute_forces();
   void group_pass(std::size_t group, const PassContext& ctx);
   double body_wall_displacement() const;  // m, bound on how far a body's wall moved since rebuild
@@ -170,6 +190,7 @@ class Simulation {
   std::vector<int> group_of_wall_;  // (walls) index into groups_, or -1
   std::vector<GroupContactList> group_lists_;  // (groups); their members' wall lists stay empty
   std::unique_ptr<RigidBodies> bodies_;
+  std::vector<FloorContact> floors_;
   std::vector<Vec3> body_force_, body_torque_;
   std::vector<Vec3> body_com_ref_;  // body poses at the last list rebuild
   std::vector<Mat3> body_rot_ref_;
@@ -181,6 +202,11 @@ class Simulation {
   double last_rebuild_time_ = 0;
   std::int64_t step_index_ = 0;
   std::int64_t resorts_ = 0;
+  std::int64_t skipped_steps_ = 0;
+  double last_grain_speed_ = std::numeric_limits<double>::infinity();
+  Eigen::AlignedBox3d grain_box_;  // the grains' extent (radii included), while they wait
+  bool grain_box_valid_ = false;
+  double grain_r_max_ = 0;               // m, the largest grain radius, with grain_box_
   std::vector<std::uint32_t> id_order_;  // (n) slots by ascending id
   StepDiagnostics diag_;
   Profile profile_;

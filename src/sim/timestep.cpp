@@ -12,7 +12,20 @@ namespace regolith {
 DerivedTimestep derive_timestep(const TimestepInputs& in, const Particles& grains) {
   DerivedTimestep d;
   const std::string& file = in.file;
-  if (grains.size() == 0) throw InputError(file, "grains", "", "the scenario has no grains");
+  if (grains.size() == 0) {
+    // bodies on planes that stop them (a lander on a rigid floor): nothing to derive from; the
+    // planes take their stiffness from the bodies and the step (sim/floor_contact.hpp)
+    if (!(in.dt > 0))
+      throw InputError(file, "timestep.dt", "\"auto\"",
+                       "a run without grains derives no time step: give dt in s (a body's "
+                       "contact with a plane that stops it then lasts 50 steps by default)");
+    d.k_n_given = in.k_n > 0;
+    d.k_n = d.k_n_given ? in.k_n : 1.0;  // N/m, scaled to each body's floor stiffness
+    d.dt_given = true;
+    d.dt = in.dt;
+    d.skin = in.skin;
+    return d;
+  }
   std::vector<double> r = grains.radius;
   std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
   d.median_radius = r[r.size() / 2];
@@ -94,6 +107,12 @@ DerivedTimestep derive_timestep(const TimestepInputs& in, const Particles& grain
 std::string describe(const DerivedTimestep& d, const TimestepInputs& in, double k_t_over_k_n,
                      double duration) {
   std::ostringstream o;
+  if (d.typical_mass == 0) {  // no grains (derive_timestep)
+    o << "no grains: the bodies' contacts with planes that stop them only\n";
+    o << "dt                     = " << d.dt << " s (given)\n";
+    o << "steps for the run      = " << std::llround(duration / d.dt) << "\n";
+    return o.str();
+  }
   o << "k_n                    = " << d.k_n << " N/m" << (d.k_n_given ? " (given)" : " (derived)")
     << "\n";
   if (d.k_n_kinetic > 0)

@@ -78,6 +78,10 @@ struct Wall {
   // (and all of one body's) act as one surface, with one contact per feature where they meet
   // (walls/wall_groups.hpp).
   int group = -1;
+  // A fixed plane that also stops dynamic bodies' closed meshes (sim/floor_contact.hpp), at the
+  // normal stiffness body_k_n (N/m; 0 = derived from each body's mass and the step).
+  bool body_contact = false;
+  double body_k_n = 0;
 
   // Current pose and velocity field, set by `move_to(t)`.
   Vec3 origin = Vec3::Zero();

@@ -69,6 +69,14 @@ regolith_input_error(joint_unknown_body "base\\.toml: key 'joints\\.0\\.body_b' 
 # unknown shape the preset's shapes; the preset's walls need a scenario material.
 regolith_input_error(unknown_body_preset "base\\.toml: key 'bodies\\.0\\.preset' = \"tagsam_hed\": no such body preset in assets/bodies \\(.*presets: [^)]*osiris_rex, tagsam_head\\) \\(did you mean 'tagsam_head'\\?\\)" validate ${BASE} --set "bodies=[{name=\"head\", preset=\"tagsam_hed\", material=\"glass\"}]")
 regolith_input_error(unknown_body_preset_shape "base\\.toml: key 'bodies\\.0\\.shape' = 'meshy': the preset \"tagsam_head\" \\(.*tagsam_head\\.toml\\) has no such shape \\(shapes: mesh, primitives\\)" validate ${BASE} --set "bodies=[{name=\"head\", preset=\"tagsam_head\", shape=\"meshy\", material=\"glass\"}]")
+# A lander on a rigid floor (scenarios/mascot_rigid_floor.toml): attitudes, the floor, no grains.
+set(FLOOR ${CMAKE_SOURCE_DIR}/scenarios/mascot_rigid_floor.toml)
+regolith_input_error(unknown_attitude "mascot_rigid_floor\\.toml: key 'bodies\\.0\\.attitude' = 'sideways': the preset \"mascot\" \\(.*mascot\\.toml\\) has no such attitude \\(attitudes: corner, edge_parallel, edge_perpendicular, flat\\)" validate ${FLOOR} --set bodies.0.attitude=sideways)
+regolith_input_error(attitude_and_rotation "mascot_rigid_floor\\.toml: key 'bodies\\.0\\.attitude' = 'edge_perpendicular': give attitude or rotation_axis and rotation_angle, not both" validate ${FLOOR} --set bodies.0.rotation_angle=0.5)
+regolith_input_error(floor_only_dt_auto "mascot_rigid_floor\\.toml: key 'timestep\\.dt' = \"auto\": a run without grains derives no time step: give dt in s" validate ${FLOOR} --set timestep.dt=auto)
+regolith_input_error(body_contact_moving_plane "mascot_rigid_floor\\.toml: key 'walls\\.0\\.body_contact' = true: a plane that stops bodies must be fixed" validate ${FLOOR} --set "walls.0.motion={type=\"constant_velocity\", velocity=[0.0, 0.0, 0.1]}")
+regolith_input_error(body_k_n_without_contact "mascot_rigid_floor\\.toml: key 'walls\\.0\\.body_k_n' = 0: is for a plane with body_contact = true" validate ${FLOOR} --set walls.0.body_contact=false --set walls.0.body_k_n=0)
+
 regolith_input_error(body_preset_without_material "base\\.toml: key 'bodies\\.0\\.material': is required: the \\[materials\\] entry of the preset's walls \\(preset \"tagsam_head\"\\)" validate ${BASE} --set "bodies=[{name=\"head\", preset=\"tagsam_head\"}]")
 regolith_input_error(body_preset_unknown_material "base\\.toml: key 'bodies\\.0\\.material' = \"aluminium\": unknown material \\(defined: glass\\)" validate ${BASE} --set "bodies=[{name=\"head\", preset=\"tagsam_head\", material=\"aluminium\"}]")
 regolith_input_error(set_without_value "--set contactk_n: expected key=value" validate ${BASE} --set contactk_n)

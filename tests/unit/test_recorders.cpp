@@ -45,11 +45,11 @@ TEST(Recorders, EachQuantityIsRegisteredOnce) {
     EXPECT_TRUE(names.insert(r.name).second) << r.name;
     EXPECT_NE(std::string(r.unit), "") << r.name;
     EXPECT_EQ(per_grain, r.field != nullptr) << r.name;
-    EXPECT_EQ(!per_grain && r.source != Source::kSensor && r.source != Source::kTouchdown,
-              r.sample != nullptr)
-        << r.name;
+    const bool run_end = r.source == Source::kTouchdown || r.source == Source::kBounce;
+    EXPECT_EQ(!per_grain && r.source != Source::kSensor && !run_end, r.sample != nullptr) << r.name;
     EXPECT_EQ(r.source == Source::kTouchdown, r.summary != nullptr) << r.name;
-    EXPECT_EQ(r.source == Source::kTouchdown, r.sampling == Sampling::kRunEnd) << r.name;
+    EXPECT_EQ(r.source == Source::kBounce, r.bounce != nullptr) << r.name;
+    EXPECT_EQ(run_end, r.sampling == Sampling::kRunEnd) << r.name;
     EXPECT_EQ(r.source == Source::kSensor, r.sensor != nullptr) << r.name;
     EXPECT_EQ(r.source == Source::kSensor, r.sampling == Sampling::kSensorSample) << r.name;
     EXPECT_EQ(per_grain, r.sampling == Sampling::kOnce || r.sampling == Sampling::kSnapshot)
