@@ -202,6 +202,12 @@ if(REGOLITH_BUILD_TESTS)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/unit/test_make_body_assets.py
                    ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/make_body_assets)
   set_tests_properties(tools.make_body_assets PROPERTIES LABELS "unit")
+  # tools/plot_lander.py on run files the test writes: the bounce table against the eCORs
+  # written, the figures' data, exit 2 without a bounce probe or the body
+  add_test(NAME tools.plot_lander
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/unit/test_plot_lander.py
+                   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plot_lander)
+  set_tests_properties(tools.plot_lander PROPERTIES LABELS "unit")
   # The CLI's own checks: bad input must exit non-zero with the file, key and value named.
   add_subdirectory(tests/cli)
   # Looking at a run: pictures, plots, the docs' Python example, ParaView (tests/view/).

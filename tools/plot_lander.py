@@ -10,7 +10,8 @@ It writes, beside the run file (or in DIR):
                         started (m) against time (s), the contact phases shaded and each first
                         touch marked;
   STEM_ecor.png         per contact phase, the eCOR three ways (speed ratio, normal, energy) and,
-                        below, the normal incoming speed -v_in.n (m/s, log axis when all are > 0);
+                        below, the normal incoming speed -v_in.n (m/s; a log axis when the speeds
+                        span decades, symmetric when some are negative: moving away);
   STEM_imu_SENSOR.png   the specific force (m/s^2) and angular rate (rad/s) of each
                         /sensors/SENSOR on the body, if any (else a note is printed);
 and prints the bounce table, one line per phase: touch time, duration, |v_in|, |v_out|, the
@@ -259,9 +260,13 @@ def figure_ecor(run):
     top.legend(loc="best", fontsize="small")
     speed = run.phase("normal_speed_in")
     bottom.plot(number, speed, "o-", ms=4, lw=0.8, color="black")
-    finite = speed[np.isfinite(speed)]
-    if finite.size and finite.min() > 0:
-        bottom.set_yscale("log")
+    size = np.abs(speed[np.isfinite(speed) & (speed != 0)])
+    if size.size and size.max() > 100 * size.min():  # decades apart: a log axis, both signs
+        if (speed[np.isfinite(speed)] > 0).all():
+            bottom.set_yscale("log")
+        else:
+            bottom.set_yscale("symlog", linthresh=size.min())
+            bottom.axhline(0.0, color="gray", lw=0.8)
     bottom.set_ylabel(f"normal incoming speed -v_in.n [{run.unit('normal_speed_in')}]")
     bottom.set_xlabel("contact phase (bounce number)")
     for ax in (top, bottom):
