@@ -639,6 +639,7 @@ struct PendingBody {
   WallMotion motion;
   BodySpec spec;
   double density = 0;  // kg/m^3: mass properties from the body's closed meshes
+  double clearance = std::numeric_limits<double>::quiet_NaN();  // m, above the settled bed
   std::string prefix;  // "bodies.N", for messages
   std::optional<BodyPreset> preset;
 };
@@ -841,6 +842,10 @@ PendingBody read_body(TableReader b, std::size_t index, const Scenario& s,
   bs.velocity = b.vec3("velocity", Vec3::Zero());
   bs.spin = b.vec3("spin", Vec3::Zero());
   bs.gravity = b.boolean("gravity", true);
+  if (b.has("clearance")) {
+    pb.clearance = b.number("clearance");
+    b.require(pb.clearance >= 0, "clearance", "must be >= 0 (m)");
+  }
   if (b.has("preset")) {
     read_body_preset(b, pb, s, dir);
   } else if (b.has("density")) {
@@ -946,6 +951,7 @@ void attach_bodies(Scenario& s, const std::vector<PendingBody>& pending, const s
     if (!pending[k].kinematic) {
       dynamic_index[k] = int(s.bodies.size());
       s.bodies.push_back(pending[k].spec);
+      s.body_clearance.push_back(pending[k].clearance);
     }
   std::vector<int> walls_of(pending.size(), 0);
   // a kinematic body's walls move as one, as a dynamic body's: one surface group each
@@ -1638,7 +1644,8 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
     // a probe's column is named by its grain or body: two probes of one name would share it
     const std::string& name = ps.grain.empty() ? ps.body : ps.grain;
     for (const ProbeSpec& other : s.probes)
-      p.require((other.grain.empty() ? other.body : other.grain) != name,
+      p.require(other.type != "penetration" ||
+                    (other.grain.empty() ? other.body : other.grain) != name,
                 ps.grain.empty() ? "body" : "grain",
                 "another probe has this name already (a probe's grain or body names its output)");
     ps.column_radius = p.number("column_radius", 0.0);

@@ -127,6 +127,9 @@ struct Scenario {
   std::vector<Wall> walls;              // Wall::body indexes `bodies`
   std::vector<std::string> body_names;  // every [[bodies]] entry (kinematic ones too), in order
   std::vector<BodySpec> bodies;         // the dynamic bodies, integrated by Bullet
+  // (bodies) m: [[bodies]] clearance, the height of the body's lowest point above the bed
+  // surface under it once the bed has settled (NaN: placed as given)
+  std::vector<double> body_clearance;
   // The tables of each body preset file ([[bodies]] preset, assets/bodies/) as TOML, in the order
   // read, for the restart fingerprint: the presets' walls are in no table of the scenario.
   std::string body_presets;

@@ -16,37 +16,11 @@ namespace regolith {
 
 namespace {
 
-// Lowest point (m) of a body's walls, exactly for every shape: a mesh's lowest vertex, a
-// sphere's bottom, a rectangle's lowest corner, and for a surface of revolution the lowest
-// point of its two rim circles (along the profile segment both the circle's centre height and
-// its radius change linearly, so the lowest point lies on a rim). A circle of radius rho in the
-// plane of the frame's e1, e2 reaches rho |(e1.z, e2.z)| below its centre.
+// Lowest point (m) of a body's walls (Wall::lowest_z).
 double lowest_point(const Simulation& sim, int body) {
   double z = std::numeric_limits<double>::infinity();
-  for (const Wall& w : sim.walls) {
-    if (w.body != body) continue;
-    const Vec3 e1 = w.frame.col(0), e2 = w.frame.col(1), e3 = w.frame.col(2);
-    switch (w.shape) {
-      case WallShape::kMesh:
-        for (const Vec3& v : w.mesh->mesh.vertices) z = std::min(z, (w.origin + w.frame * v).z());
-        break;
-      case WallShape::kSphereShell:
-        z = std::min(z, w.origin.z() - w.shell_radius);
-        break;
-      case WallShape::kRectangle:
-        z = std::min(z, w.origin.z() - w.half_length_1 * std::abs(e1.z()) -
-                            w.half_length_2 * std::abs(e2.z()));
-        break;
-      case WallShape::kAxisymmetric: {
-        const double tilt = std::hypot(e1.z(), e2.z());
-        z = std::min(z, w.origin.z() + w.z0 * e3.z() - w.rho0 * tilt);
-        z = std::min(z, w.origin.z() + w.z1 * e3.z() - w.rho1 * tilt);
-        break;
-      }
-      default:
-        z = std::min(z, w.origin.z() - w.extent());
-    }
-  }
+  for (const Wall& w : sim.walls)
+    if (w.body == body) z = std::min(z, w.lowest_z());
   return z;
 }
 

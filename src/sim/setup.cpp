@@ -5,10 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <limits>
 #include <random>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "granular/pair_geometry.hpp"
 #include "walls/mesh_contact.hpp"
 
 namespace regolith {
@@ -486,6 +489,60 @@ void check_sensor_rates(const Scenario& s, double dt) {
     }
 }
 
+namespace {
+
+// [[bodies]] clearance: each such body moved along z, its walls with it, so that its lowest
+// point lies that far above the bed surface under it, the mean top of the 10 highest bed grains
+// (ids below bed_grains) within its walls' horizontal reach; the bed has settled by now.
+void place_above_bed(Scenario& s, const Particles& grains, std::size_t bed_grains) {
+  for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+    const double clearance = b < s.body_clearance.size() ? s.body_clearance[b] : std::nan("");
+    if (std::isnan(clearance)) continue;
+    BodySpec& body = s.bodies[b];
+    for (const JointSpec& j : s.joints)
+      if (j.body_a == int(b) || j.body_b == int(b))
+        throw InputError(s.path.string(), "bodies", body.name,
+                         "clearance is for a free body; place a body with joints by its "
+                         "position (its joints' anchors are given in the scenario)");
+    double low = std::numeric_limits<double>::infinity(), reach = 0;
+    for (const Wall& wall : s.walls) {
+      if (wall.body != int(b)) continue;
+      Wall at_start = wall;  // in its pose at t = 0
+      at_start.origin = wall.origin0;
+      at_start.frame = wall.frame0;
+      low = std::min(low, at_start.lowest_z());
+      reach = std::max(reach, (wall.origin0 - body.com).norm() + wall.extent());
+    }
+    std::vector<double> tops;
+    const PairSpace space(s.box);
+    for (std::size_t i = 0; i < grains.size(); ++i) {
+      if (grains.id[i] < 0 || grains.id[i] >= std::int64_t(bed_grains)) continue;
+      const Vec3 d = space.displacement(body.com, grains.position[i]);
+      if (std::hypot(d.x(), d.y()) < reach)
+        tops.push_back(grains.position[i].z() + grains.radius[i]);
+    }
+    if (tops.empty())
+      throw InputError(s.path.string(), "bodies", body.name,
+                       "clearance needs bed grains under the body to find the surface; none lie "
+                       "within its reach (" +
+                           std::to_string(reach) + " m)");
+    std::sort(tops.begin(), tops.end(), std::greater<double>());
+    const std::size_t n = std::min<std::size_t>(10, tops.size());
+    double surface = 0;
+    for (std::size_t i = 0; i < n; ++i) surface += tops[i] / double(n);
+    const double dz = surface + clearance - low;
+    body.com.z() += dz;
+    for (Wall& wall : s.walls)
+      if (wall.body == int(b)) wall.origin0.z() += dz;
+    std::fprintf(stderr,
+                 "regolith: body '%s' placed with its lowest point %g m above the bed surface "
+                 "(z = %g m): moved by %+g m, centre of mass at z = %g m\n",
+                 body.name.c_str(), clearance, surface, dz, body.com.z());
+  }
+}
+
+}  // namespace
+
 Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
   Setup out;
   {
@@ -717,6 +774,7 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
     for (std::size_t i = 0; i < grains.size(); ++i)
       if (grains.position[i].z() < *s.fixed_below) grains.fix(i);
   grains.wrap_into(s.box);
+  place_above_bed(s, grains, out.bed_grains);
   check_initial_overlaps(s.path.string(), s.max_initial_overlap, grains, s.walls, unchecked, s.box);
   // every grain in the memory order of the neighbour list (bed, file and listed grains alike;
   // grains mix while settling), the bed's springs with them

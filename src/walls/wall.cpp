@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "walls/mesh_contact.hpp"
 
@@ -159,6 +160,32 @@ double Wall::displacement_bound(double t0, double t1) const {
     }
   }
   return 0.0;
+}
+
+// Along the profile segment of a surface of revolution both the circle's centre height and its
+// radius change linearly, so the lowest point lies on a rim; a circle of radius rho in the plane
+// of the frame's e1, e2 reaches rho |(e1.z, e2.z)| below its centre.
+double Wall::lowest_z() const {
+  const Vec3 e1 = frame.col(0), e2 = frame.col(1), e3 = frame.col(2);
+  switch (shape) {
+    case WallShape::kMesh: {
+      double z = std::numeric_limits<double>::infinity();
+      for (const Vec3& v : mesh->mesh.vertices) z = std::min(z, (origin + frame * v).z());
+      return z;
+    }
+    case WallShape::kSphereShell:
+      return origin.z() - shell_radius;
+    case WallShape::kRectangle:
+      return origin.z() - half_length_1 * std::abs(e1.z()) - half_length_2 * std::abs(e2.z());
+    case WallShape::kAxisymmetric: {
+      const double tilt = std::hypot(e1.z(), e2.z());
+      return std::min(origin.z() + z0 * e3.z() - rho0 * tilt,
+                      origin.z() + z1 * e3.z() - rho1 * tilt);
+    }
+    case WallShape::kPlane:
+      break;
+  }
+  return -std::numeric_limits<double>::infinity();
 }
 
 }  // namespace regolith

@@ -106,6 +106,10 @@ struct Wall {
   // Closest surface point to x in the current pose (a mesh: by visiting every triangle; the
   // contact passes use the mesh's hierarchy instead).
   SurfacePoint closest(const Vec3& x) const;
+  // Height (z, m) of the surface's lowest point in the current pose, exactly for every shape:
+  // a mesh's lowest vertex, a sphere's bottom, a rectangle's lowest corner, and for a surface
+  // of revolution the lowest point of its two rim circles (-infinity for a plane).
+  double lowest_z() const;
   // Radius of a sphere about `origin` containing the surface (infinite for a plane).
   double extent() const;
   // An upper bound on how far any surface point moves between times t0 and t1 (m).

@@ -34,6 +34,7 @@
 #include "../support/scenario_file.hpp"
 #include "io/scenario_reader.hpp"
 #include "rigid/rigid_bodies.hpp"
+#include "sim/bounce.hpp"
 #include "sim/floor_contact.hpp"
 #include "sim/setup.hpp"
 #include "sim/simulation.hpp"
@@ -197,6 +198,72 @@ TEST(LanderFloor, SlidingEdgeImpactSpinsAsRigidBodyImpactTheory) {
       EXPECT_NEAR(r.velocity.z(), eps * vn, 0.01 * eps * vn);
       EXPECT_LT(std::abs(r.spin.x()) + std::abs(r.spin.z()), 1e-6 * spin);
     }
+}
+
+}  // namespace
+}  // namespace regolith
+
+namespace regolith {
+namespace {
+
+// The bounce probe on the rigid floor: one flat, frictionless drop is one contact phase whose
+// eCOR three ways is the restitution (a flat impact: no spin, the speed all normal), whose work
+// on the floor is the body's energy loss, and which lasts the contact's 50 steps.
+TEST(BounceProbe, FlatDropOnTheFloorIsOnePhaseAtTheRestitution) {
+  const double eps = 0.5, dt = 1e-5, vn = 0.1;
+  const std::string text = R"(
+[simulation]
+duration = 0.02
+gravity = [0.0, 0.0, -1.5e-4]
+[materials.lander]
+preset = "aluminium"
+restitution_normal = 0.5
+friction_static = 0.0
+[timestep]
+dt = 1e-5
+[[walls]]
+name = "floor"
+type = "plane"
+point = [0.0, 0.0, 0.0]
+material = "lander"
+body_contact = true
+[[bodies]]
+name = "mascot"
+preset = "mascot"
+material = "lander"
+attitude = "flat"
+position = [0.0, 0.0, 0.10003]
+velocity = [0.0, 0.0, -0.1]
+)";
+  testing::ScenarioFile f("bounce_probe", text);
+  Scenario s = load_scenario(f, {});
+  regolith::Setup setup = build_setup(s, 1, {});
+  Simulation& sim = *setup.sim;
+  BounceProbe probe("bounce", 0, 1e-3, 0, 0.0, 0.0);
+  probe.observe(sim);
+  for (int k = 0; k < 2000; ++k) {
+    sim.step();
+    probe.observe(sim);
+  }
+  const std::vector<Bounce>& b = probe.record().bounces;
+  ASSERT_EQ(b.size(), 1u);
+  std::printf(
+      "phase: touch %.6f s, %.6f s, eCOR %.6f (speed) %.6f (normal) %.6f (energy), work "
+      "%.6e J, loss %.6e J\n",
+      b[0].touch_time, b[0].duration(), b[0].speed_ratio(), b[0].normal_ratio, b[0].energy_ratio(),
+      b[0].work_on_ground, b[0].body_energy_loss());
+  EXPECT_NEAR(b[0].speed_ratio(), eps, 0.01 * eps);
+  EXPECT_NEAR(b[0].normal_ratio, eps, 0.01 * eps);
+  EXPECT_NEAR(b[0].energy_ratio(), eps, 0.01 * eps);
+  EXPECT_NEAR(b[0].velocity_in.z(), -vn, 1e-6 * vn);
+  // the kinetic energy lost: (1 - eps^2) M v^2 / 2, all of it work on the floor
+  const double lost = (1 - eps * eps) * 0.5 * 10.0 * vn * vn;
+  EXPECT_NEAR(b[0].body_energy_loss(), lost, 0.02 * lost);
+  EXPECT_NEAR(b[0].work_on_ground, b[0].body_energy_loss(), 1e-9 * lost);
+  // the phase: from the first to the last step with force, the 50 steps of the contact
+  EXPECT_NEAR(b[0].duration(), 50 * dt, 2 * dt);
+  EXPECT_GT(b[0].penetration, 0.0);
+  EXPECT_EQ(b[0].ejecta_count, 0.0);
 }
 
 }  // namespace
