@@ -351,3 +351,10 @@ add_test(NAME cli.compression_calibration
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compression_calibration.sh $<TARGET_FILE:regolith>
                  ${CMAKE_CURRENT_BINARY_DIR}/out_compression_calibration)
 set_tests_properties(cli.compression_calibration PROPERTIES LABELS "cli" TIMEOUT 900)
+
+# A bounce probe's table is the same for a run restarted in the middle of a contact phase.
+add_test(NAME cli.bounce_restart_same_table
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bounce_restart.sh $<TARGET_FILE:regolith>
+                 ${CMAKE_SOURCE_DIR}/scenarios/mascot_rigid_floor.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/out_bounce_restart)
+set_tests_properties(cli.bounce_restart_same_table PROPERTIES LABELS "cli")
