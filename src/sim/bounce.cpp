@@ -78,9 +78,13 @@ void BounceProbe::observe(const Simulation& sim) {
   const double mass = rb.spec(k).mass;
   const double energy = 0.5 * mass * v.squaredNorm() + 0.5 * w.dot(rb.inertia_world(k) * w);
   const double potential = -mass * sim.settings().gravity.dot(rb.com(k));
-  const bool contact = f.squaredNorm() > 0 || t.squaredNorm() > 0;
   const bool first = record_.observed_steps == 0;
   BounceRecord& r = record_;
+  const double low = body_lowest_point(sim, body_);
+  // with a bed: grains touching a body whose lowest point is above the bed surface by more than
+  // a grain diameter are ejecta falling on it or thrown at it, not the ground
+  const bool aloft = bed_grains_ > 0 && low > surface_z_ + 2 * max_bed_radius_;
+  const bool contact = (f.squaredNorm() > 0 || t.squaredNorm() > 0) && !aloft;
   if (contact && !first) {
     if (!r.in_contact) {  // a new phase: what the body brought, from the step before
       Bounce b;
@@ -100,7 +104,7 @@ void BounceProbe::observe(const Simulation& sim) {
     b.leave_time = Bounce::kNaN;  // (open again if it had ended within the quiet time)
     b.peak_force = std::max(b.peak_force, f.norm());
     b.work_on_ground -= (f.dot(v) + t.dot(w)) * sim.settings().dt;
-    b.penetration = std::max(b.penetration, b.low_at_touch - body_lowest_point(sim, body_));
+    b.penetration = std::max(b.penetration, b.low_at_touch - low);
     r.last_contact = sim.time();
   } else if (r.in_contact) {
     Bounce& b = r.bounces.back();
@@ -116,7 +120,7 @@ void BounceProbe::observe(const Simulation& sim) {
   r.spin = w;
   r.energy = energy;
   r.potential = potential;
-  r.low_point = body_lowest_point(sim, body_);
+  r.low_point = low;
   ++r.observed_steps;
 }
 

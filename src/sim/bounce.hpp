@@ -4,8 +4,10 @@
 // Thuillet et al. 2018, A&A 615, A41), the energy it gave the grains, and the grains it threw up.
 //
 // A phase begins at the first step whose contact force on the body is not zero, and ends at the
-// last such step before the force has stayed zero for `quiet_time` (grains falling back on the
-// lander, or a brief second touch, do not split it). Per phase:
+// last such step before the force has stayed zero for `quiet_time` (a brief second touch does
+// not split it). With a bed, a contact force while the body's lowest point is higher than the
+// bed surface under its start by more than a grain diameter is not the ground's: ejecta falling
+// on the lander or thrown up with it, which neither begin nor prolong a phase. Per phase:
 //  - incoming velocity and spin: the body's at the step before first touch; outgoing: at the step
 //    after the last contact;
 //  - eCOR as the speed ratio |v_out| / |v_in|, the normal one -v_out.n / v_in.n (n against
