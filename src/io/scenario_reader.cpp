@@ -640,7 +640,7 @@ struct PendingBody {
   BodySpec spec;
   double density = 0;  // kg/m^3: mass properties from the body's closed meshes
   double clearance = std::numeric_limits<double>::quiet_NaN();  // m, above the settled bed
-  std::string prefix;  // "bodies.N", for messages
+  std::string prefix;                                           // "bodies.N", for messages
   std::optional<BodyPreset> preset;
 };
 
@@ -1644,10 +1644,10 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
     // a probe's column is named by its grain or body: two probes of one name would share it
     const std::string& name = ps.grain.empty() ? ps.body : ps.grain;
     for (const ProbeSpec& other : s.probes)
-      p.require(other.type != "penetration" ||
-                    (other.grain.empty() ? other.body : other.grain) != name,
-                ps.grain.empty() ? "body" : "grain",
-                "another probe has this name already (a probe's grain or body names its output)");
+      p.require(
+          other.type != "penetration" || (other.grain.empty() ? other.body : other.grain) != name,
+          ps.grain.empty() ? "body" : "grain",
+          "another probe has this name already (a probe's grain or body names its output)");
     ps.column_radius = p.number("column_radius", 0.0);
     p.require(ps.column_radius >= 0, "column_radius", "must be >= 0 (m); 0 = the grain's radius");
     ps.surface_given = p.has("surface_z");
