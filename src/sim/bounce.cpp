@@ -101,7 +101,12 @@ void BounceProbe::observe(const Simulation& sim) {
       r.in_contact = true;
     }
     Bounce& b = r.bounces.back();
-    b.leave_time = Bounce::kNaN;  // (open again if it had ended within the quiet time)
+    if (!std::isnan(b.leave_time)) {  // open again: it had ended within the quiet time
+      b.leave_time = b.energy_out = b.potential_out = b.grain_energy_out = Bounce::kNaN;
+      b.normal_ratio = Bounce::kNaN;
+      b.velocity_out = b.spin_out = Vec3::Constant(Bounce::kNaN);
+      b.ejecta_count = b.ejecta_mass = b.ejecta_mean_speed = b.ejecta_max_speed = 0;
+    }
     b.peak_force = std::max(b.peak_force, f.norm());
     b.work_on_ground -= (f.dot(v) + t.dot(w)) * sim.settings().dt;
     b.penetration = std::max(b.penetration, b.low_at_touch - low);
