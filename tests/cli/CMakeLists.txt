@@ -299,10 +299,10 @@ regolith_input_error(touchdown_negative_speed_time "touchdown\\.toml: key 'probe
 regolith_input_error(touchdown_nan_speed_time "touchdown\\.toml: key 'probes\\.1\\.speed_time' = nan: must be a finite number" validate ${TOUCHDOWN} --set probes.1.speed_time=nan)
 regolith_input_error(touchdown_unknown_key "touchdown\\.toml: key 'probes\\.1\\.speed' = 1: unknown key" validate ${TOUCHDOWN} --set probes.1.speed=1)
 regolith_input_error(touchdown_bad_name "touchdown\\.toml: key 'probes\\.1\\.name' = .a/b.: names output files" validate ${TOUCHDOWN} --set probes.1.name=a/b)
-regolith_input_error(touchdown_unknown_type "touchdown\\.toml: key 'probes\\.1\\.type' = .landing.: unknown probe \\(known: penetration, touchdown\\)" validate ${TOUCHDOWN} --set probes.1.type=landing)
+regolith_input_error(touchdown_unknown_type "touchdown\\.toml: key 'probes\\.1\\.type' = .landing.: unknown probe \\(known: penetration, touchdown, bounce\\)" validate ${TOUCHDOWN} --set probes.1.type=landing)
 regolith_input_error(touchdown_missing_joint "touchdown\\.toml: key 'probes\\.0\\.joint': is required" validate ${TOUCHDOWN} --set "probes=[{type=\"touchdown\", head=\"head\", spacecraft=\"spacecraft\", speed_time=0.1}]")
 regolith_input_error(touchdown_no_bed_under_head "spring\\.toml: key 'probes' = .?head.?: no bed grain lies under the probe's grain or body" run ${CMAKE_CURRENT_SOURCE_DIR}/spring.toml --out ${CMAKE_CURRENT_BINARY_DIR}/out_touchdown_no_bed --set "probes=[{${TD_PROBE}}]")
-regolith_input_error(touchdown_duplicate_name "touchdown\\.toml: key 'probes\\.1\\.name' = 'touchdown': another touchdown probe has the name 'touchdown'" validate ${TOUCHDOWN} --set "probes=[{${TD_PROBE}}, {${TD_PROBE}}]")
+regolith_input_error(touchdown_duplicate_name "touchdown\\.toml: key 'probes\\.1\\.name' = 'touchdown': another probe has the name 'touchdown'" validate ${TOUCHDOWN} --set "probes=[{${TD_PROBE}}, {${TD_PROBE}}]")
 # touchdown.toml is valid, and validate describes its touchdown probe
 add_test(NAME cli.touchdown_validate_describes_probe
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_output.sh $<TARGET_FILE:regolith>
@@ -358,3 +358,5 @@ add_test(NAME cli.bounce_restart_same_table
                  ${CMAKE_SOURCE_DIR}/scenarios/mascot_rigid_floor.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/out_bounce_restart)
 set_tests_properties(cli.bounce_restart_same_table PROPERTIES LABELS "cli")
+regolith_input_error(bounce_probe_unknown_body "mascot_rigid_floor\\.toml: key 'probes\\.0\\.body' = 'rover': no dynamic \\[\\[bodies\\]\\] entry has this name" validate ${FLOOR} --set probes.0.body=rover)
+regolith_input_error(bounce_probe_quiet_time "mascot_rigid_floor\\.toml: key 'probes\\.0\\.quiet_time' = 0: must be > 0 \\(s\\)" validate ${FLOOR} --set probes.0.quiet_time=0)
