@@ -647,7 +647,7 @@ std::string output_table() {
       when = "every snapshot";
     } else if (r.sampling == Sampling::kRunEnd) {
       path = std::string("/summary/NAME/") + r.name;
-      shape = "()";
+      shape = r.source == Source::kBounce ? "(P" + tail : "()";  // a value per contact phase
       when = "once, at the end of the run";
     } else if (r.sampling == Sampling::kSensorSample) {
       path = std::string("/sensors/NAME/") + r.name;
@@ -658,8 +658,10 @@ std::string output_table() {
       shape = "(T" + tail;
       when = "every row";
     }
+    std::string meaning;  // ('|' escaped: it would end the table's cell)
+    for (const char* m = r.meaning; *m; ++m) meaning += *m == '|' ? std::string("\\|") : std::string(1, *m);
     o << "| `" << path << "` | " << r.unit << " | " << shape << " | " << type_text(r.type) << " | "
-      << source_text(r.source) << " | " << when << " | " << r.meaning << " |\n";
+      << source_text(r.source) << " | " << when << " | " << meaning << " |\n";
   }
   return o.str();
 }
