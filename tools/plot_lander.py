@@ -43,10 +43,10 @@ except ImportError:
     sys.exit("plot_lander.py: h5py is missing; run it with /usr/bin/python3 "
              "(Debian package python3-h5py)")
 
-try:
-    import tomllib  # Python >= 3.11
-except ImportError:  # the run's scenario is then not read: names come from /summary
-    tomllib = None
+# what this tool shares with plot_touchdown.py, beside it in tools/: text attributes, the run's
+# scenario, the IMU figure
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plot_touchdown import figure_imu, scenario_of, text  # noqa: E402
 
 # The table's columns: (heading, quantity in /summary/NAME or a derived one, format).
 COLUMNS = [("touch", "touch_time", "{:10.6g}"), ("duration", "duration", "{:9.4g}"),
@@ -61,25 +61,6 @@ def fail(message):
     """Bad input: the message on stderr, exit 2 (the project's code for it)."""
     print(f"plot_lander.py: {message}", file=sys.stderr)
     sys.exit(2)
-
-
-def text(value):
-    """HDF5 fixed-length strings arrive as bytes."""
-    if isinstance(value, bytes):
-        return value.decode("utf-8", "replace")
-    if isinstance(value, np.ndarray) and value.shape == ():
-        return text(value[()])
-    return str(value)
-
-
-def scenario_of(f):
-    """The run's resolved scenario as a dict ({} if it cannot be read)."""
-    if tomllib is None or "scenario" not in f:
-        return {}
-    try:
-        return tomllib.loads(text(f["scenario"][()]))
-    except tomllib.TOMLDecodeError:
-        return {}
 
 
 class Run:
@@ -274,26 +255,6 @@ def figure_ecor(run):
     bottom.xaxis.get_major_locator().set_params(integer=True)
     fig.suptitle(f"Effective coefficient of restitution per contact phase\n{run.title()}",
                  fontsize="medium")
-    fig.tight_layout()
-    return fig
-
-
-def figure_imu(run, name, sensor):
-    """An IMU's trace: specific force and angular rate, sensor axes."""
-    fig, axes = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
-    on = f" on '{sensor['body']}'" if sensor.get("body") else ""
-    for ax, (quantity, words, unit) in zip(axes, [
-            ("specific_force", "specific force", "m/s\u00b2"),
-            ("angular_rate", "angular rate", "rad/s")]):
-        data = sensor.get(quantity)
-        if data is not None:
-            for i, axis in enumerate("xyz"):
-                ax.plot(sensor["time"], data[:, i], label=f"{words}, {axis}")
-            ax.legend(loc="best", fontsize="small")
-        ax.set_ylabel(f"{words} [{unit}]")
-        ax.grid(True, alpha=0.3)
-    axes[-1].set_xlabel("time [s]")
-    fig.suptitle(f"IMU '{name}'{on}, sensor axes\n{run.title()}", fontsize="medium")
     fig.tight_layout()
     return fig
 
