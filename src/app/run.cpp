@@ -62,22 +62,22 @@ PenetrationProbe make_probe(const ProbeSpec& spec, const Scenario& s, const Setu
     return probe;
   }
   if (spec.column_radius > 0) column = spec.column_radius;
-  std::vector<double> tops;
-  const PairSpace space(sim.settings().box);  // (the column wraps round a periodic face)
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.id[i] < 0 || p.id[i] >= std::int64_t(setup.bed_grains) || p.id[i] == probe.grain)
-      continue;  // a bed grain, not the probe's own (an intruder settled with the bed)
-    const Vec3 d = space.displacement(x, p.position[i]);
-    if (std::hypot(d.x(), d.y()) < column) tops.push_back(p.position[i].z() + p.radius[i]);
-  }
-  if (tops.empty())
+  probe.surface_z =
+      bed_surface_under(p, setup.bed_grains, x, column, sim.settings().box, probe.grain);
+  if (std::isnan(probe.surface_z))
     throw InputError(s.path.string(), "probes", probe.name,
                      "no bed grain lies under the probe's grain or body: cannot find the bed "
                      "surface (give the probe's surface_z, m)");
-  std::sort(tops.begin(), tops.end(), std::greater<double>());
-  const std::size_t n = std::min<std::size_t>(10, tops.size());
-  for (std::size_t i = 0; i < n; ++i) probe.surface_z += tops[i] / n;
   return probe;
+}
+
+// m: the largest radius of the bed's grains (ids below setup.bed_grains)
+double max_bed_radius(const Setup& setup) {
+  const Particles& p = setup.sim->grains;
+  double r = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.id[i] >= 0 && p.id[i] < std::int64_t(setup.bed_grains)) r = std::max(r, p.radius[i]);
+  return r;
 }
 
 // A touchdown probe: the head's penetration probe (its bed surface), the bodies and the joint.
@@ -91,11 +91,7 @@ TouchdownProbe make_touchdown(const ProbeSpec& spec, const Scenario& s, const Se
     if (s.bodies[b].name == spec.spacecraft) spacecraft = int(b);
   for (std::size_t j = 0; j < s.joints.size(); ++j)
     if (s.joints[j].name == spec.joint) joint = int(j);
-  const Particles& p = setup.sim->grains;
-  double max_radius = 0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.id[i] >= 0 && p.id[i] < std::int64_t(setup.bed_grains))
-      max_radius = std::max(max_radius, p.radius[i]);
+  const double max_radius = max_bed_radius(setup);
   return TouchdownProbe(spec.name, make_probe(head, s, setup), spacecraft, joint, spec.speed_time,
                         std::int64_t(setup.bed_grains), max_radius, setup.sim->settings().dt);
 }
@@ -106,11 +102,7 @@ BounceProbe make_bounce(const ProbeSpec& spec, const Scenario& s, const Setup& s
   int body = -1;
   for (std::size_t b = 0; b < s.bodies.size(); ++b)
     if (s.bodies[b].name == spec.body) body = int(b);
-  const Particles& p = setup.sim->grains;
-  double max_radius = 0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.id[i] >= 0 && p.id[i] < std::int64_t(setup.bed_grains))
-      max_radius = std::max(max_radius, p.radius[i]);
+  const double max_radius = max_bed_radius(setup);
   double surface = 0;
   if (setup.bed_grains > 0) {
     ProbeSpec under;

@@ -73,25 +73,35 @@ void require_output_name(const TableReader& t, const std::string& key, const std
       "or ':'");
 }
 
+// The name of a probe that writes /summary/NAME (touchdown, bounce): an output name, unique among
+// those probes.
+std::string read_summary_probe_name(TableReader& p, const Scenario& s, const char* fallback) {
+  const std::string name = p.string("name", fallback);
+  require_output_name(p, "name", name);
+  for (const ProbeSpec& other : s.probes)
+    p.require((other.type != "touchdown" && other.type != "bounce") || other.name != name, "name",
+              "another probe has the name '" + name + "' (it names /summary/NAME)");
+  return name;
+}
+
+// The dynamic body that `key` names, as an index into s.bodies.
+int read_dynamic_body(TableReader& p, const Scenario& s, const char* key) {
+  const std::string name = p.string(key);
+  int found = -1;
+  for (std::size_t b = 0; b < s.bodies.size(); ++b)
+    if (s.bodies[b].name == name) found = int(b);
+  p.require(found >= 0, key, "no dynamic [[bodies]] entry has this name");
+  return found;
+}
+
 // A [[probes]] entry of type "touchdown" (sim/touchdown.hpp): a head on a hysteretic-spring
 // arm under a spacecraft, both dynamic bodies, the joint between them.
 ProbeSpec read_touchdown_probe(TableReader& p, const Scenario& s) {
   ProbeSpec ps;
   ps.type = "touchdown";
-  ps.name = p.string("name", "touchdown");
-  require_output_name(p, "name", ps.name);
-  for (const ProbeSpec& other : s.probes)
-    p.require((other.type != "touchdown" && other.type != "bounce") || other.name != ps.name,
-              "name", "another probe has the name '" + ps.name + "' (it names /summary/NAME)");
-  auto body = [&](const char* key) {
-    const std::string name = p.string(key);
-    int found = -1;
-    for (std::size_t b = 0; b < s.bodies.size(); ++b)
-      if (s.bodies[b].name == name) found = int(b);
-    p.require(found >= 0, key, "no dynamic [[bodies]] entry has this name");
-    return found;
-  };
-  const int head = body("head"), spacecraft = body("spacecraft");
+  ps.name = read_summary_probe_name(p, s, "touchdown");
+  const int head = read_dynamic_body(p, s, "head"),
+            spacecraft = read_dynamic_body(p, s, "spacecraft");
   p.require(head != spacecraft, "spacecraft", "must be another body than the head");
   ps.head = s.bodies[head].name;
   ps.spacecraft = s.bodies[spacecraft].name;
@@ -119,15 +129,8 @@ ProbeSpec read_touchdown_probe(TableReader& p, const Scenario& s) {
 ProbeSpec read_bounce_probe(TableReader& p, const Scenario& s) {
   ProbeSpec ps;
   ps.type = "bounce";
-  ps.name = p.string("name", "bounce");
-  require_output_name(p, "name", ps.name);
-  for (const ProbeSpec& other : s.probes)
-    p.require((other.type != "touchdown" && other.type != "bounce") || other.name != ps.name,
-              "name", "another probe has the name '" + ps.name + "' (it names /summary/NAME)");
-  ps.body = p.string("body");
-  bool found = false;
-  for (const auto& b : s.bodies) found = found || b.name == ps.body;
-  p.require(found, "body", "no dynamic [[bodies]] entry has this name");
+  ps.name = read_summary_probe_name(p, s, "bounce");
+  ps.body = s.bodies[std::size_t(read_dynamic_body(p, s, "body"))].name;
   ps.quiet_time = p.number("quiet_time", ps.quiet_time);
   p.require(ps.quiet_time > 0, "quiet_time", "must be > 0 (s)");
   ps.column_radius = p.number("column_radius", 0.0);
@@ -1636,10 +1639,7 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
       for (const auto& g : s.grains) found = found || g.name == ps.grain;
       p.require(found, "grain", "no [[grains.list]] entry has this name");
     } else {
-      ps.body = p.string("body");
-      bool found = false;
-      for (const auto& b : s.bodies) found = found || b.name == ps.body;
-      p.require(found, "body", "no dynamic [[bodies]] entry has this name");
+      ps.body = s.bodies[std::size_t(read_dynamic_body(p, s, "body"))].name;
     }
     // a probe's column is named by its grain or body: two probes of one name would share it
     const std::string& name = ps.grain.empty() ? ps.body : ps.grain;

@@ -16,14 +16,6 @@ namespace regolith {
 
 namespace {
 
-// Lowest point (m) of a body's walls (Wall::lowest_z).
-double lowest_point(const Simulation& sim, int body) {
-  double z = std::numeric_limits<double>::infinity();
-  for (const Wall& w : sim.walls)
-    if (w.body == body) z = std::min(z, w.lowest_z());
-  return z;
-}
-
 // N: the force on the grain in slot i without gravity, from the grains and walls.
 Vec3 contact_force(const Simulation& sim, std::size_t i) {
   const Particles& p = sim.grains;
@@ -518,11 +510,14 @@ const char* type_text(NumberType t) {
 }  // namespace
 
 double body_lowest_point(const Simulation& sim, int body) {
-  return lowest_point(sim, body);
+  double z = std::numeric_limits<double>::infinity();
+  for (const Wall& w : sim.walls)
+    if (w.body == body) z = std::min(z, w.lowest_z());
+  return z;
 }
 
 double penetration(const Simulation& sim, const PenetrationProbe& p) {
-  if (p.body >= 0) return p.surface_z - lowest_point(sim, p.body);
+  if (p.body >= 0) return p.surface_z - body_lowest_point(sim, p.body);
   const Particles& g = sim.grains;
   const std::size_t i = sim.slot_of(p.grain);
   const double low = g.position[i].z() - g.radius[i];
@@ -659,7 +654,8 @@ std::string output_table() {
       when = "every row";
     }
     std::string meaning;  // ('|' escaped: it would end the table's cell)
-    for (const char* m = r.meaning; *m; ++m) meaning += *m == '|' ? std::string("\\|") : std::string(1, *m);
+    for (const char* m = r.meaning; *m; ++m)
+      meaning += *m == '|' ? std::string("\\|") : std::string(1, *m);
     o << "| `" << path << "` | " << r.unit << " | " << shape << " | " << type_text(r.type) << " | "
       << source_text(r.source) << " | " << when << " | " << meaning << " |\n";
   }

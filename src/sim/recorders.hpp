@@ -53,7 +53,7 @@ struct PenetrationProbe {
   double surface_z = 0;     // m, mean top of the 10 highest bed grains in the column under it
 };
 
-// m: height of the lowest point of a body's walls (z).
+// m: height (z) of the lowest point of a body's walls (Wall::lowest_z).
 double body_lowest_point(const Simulation& sim, int body);
 
 // m: depth of the probe's lowest point below its bed surface (negative above it).

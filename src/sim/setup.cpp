@@ -492,8 +492,8 @@ void check_sensor_rates(const Scenario& s, double dt) {
 namespace {
 
 // [[bodies]] clearance: each such body moved along z, its walls with it, so that its lowest
-// point lies that far above the bed surface under it, the mean top of the 10 highest bed grains
-// (ids below bed_grains) within its walls' horizontal reach; the bed has settled by now.
+// point lies that far above the bed surface under it (bed_surface_under, within its walls'
+// horizontal reach); the bed has settled by now.
 void place_above_bed(Scenario& s, const Particles& grains, std::size_t bed_grains) {
   for (std::size_t b = 0; b < s.bodies.size(); ++b) {
     const double clearance = b < s.body_clearance.size() ? s.body_clearance[b] : std::nan("");
@@ -513,23 +513,12 @@ void place_above_bed(Scenario& s, const Particles& grains, std::size_t bed_grain
       low = std::min(low, at_start.lowest_z());
       reach = std::max(reach, (wall.origin0 - body.com).norm() + wall.extent());
     }
-    std::vector<double> tops;
-    const PairSpace space(s.box);
-    for (std::size_t i = 0; i < grains.size(); ++i) {
-      if (grains.id[i] < 0 || grains.id[i] >= std::int64_t(bed_grains)) continue;
-      const Vec3 d = space.displacement(body.com, grains.position[i]);
-      if (std::hypot(d.x(), d.y()) < reach)
-        tops.push_back(grains.position[i].z() + grains.radius[i]);
-    }
-    if (tops.empty())
+    const double surface = bed_surface_under(grains, bed_grains, body.com, reach, s.box);
+    if (std::isnan(surface))
       throw InputError(s.path.string(), "bodies", body.name,
                        "clearance needs bed grains under the body to find the surface; none lie "
                        "within its reach (" +
                            std::to_string(reach) + " m)");
-    std::sort(tops.begin(), tops.end(), std::greater<double>());
-    const std::size_t n = std::min<std::size_t>(10, tops.size());
-    double surface = 0;
-    for (std::size_t i = 0; i < n; ++i) surface += tops[i] / double(n);
     const double dz = surface + clearance - low;
     body.com.z() += dz;
     for (Wall& wall : s.walls)
@@ -542,6 +531,25 @@ void place_above_bed(Scenario& s, const Particles& grains, std::size_t bed_grain
 }
 
 }  // namespace
+
+double bed_surface_under(const Particles& grains, std::size_t bed_grains, const Vec3& x,
+                         double column, const PeriodicBox& box, std::int64_t exclude) {
+  std::vector<double> tops;
+  const PairSpace space(box);
+  for (std::size_t i = 0; i < grains.size(); ++i) {
+    if (grains.id[i] < 0 || grains.id[i] >= std::int64_t(bed_grains) || grains.id[i] == exclude)
+      continue;
+    const Vec3 d = space.displacement(x, grains.position[i]);
+    if (std::hypot(d.x(), d.y()) < column)
+      tops.push_back(grains.position[i].z() + grains.radius[i]);
+  }
+  if (tops.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(tops.begin(), tops.end(), std::greater<double>());
+  const std::size_t n = std::min<std::size_t>(10, tops.size());
+  double surface = 0;
+  for (std::size_t i = 0; i < n; ++i) surface += tops[i] / double(n);
+  return surface;
+}
 
 Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
   Setup out;

@@ -71,6 +71,12 @@ void check_sensor_rates(const Scenario& s, double dt);
 // keeps their count), so that a bed of 10^6 grains is not held twice.
 Setup build_setup(Scenario& s, int threads, const SettleProgress& progress);
 
+// m: the bed surface under x, the mean top (z + r) of the 10 highest bed grains (ids below
+// bed_grains, other than `exclude` (an intruder settled with the bed)) within a horizontal
+// distance `column` of x, across periodic faces; NaN if no bed grain lies there.
+double bed_surface_under(const Particles& grains, std::size_t bed_grains, const Vec3& x,
+                         double column, const PeriodicBox& box, std::int64_t exclude = -1);
+
 // Grain-grain and grain-wall overlaps above max_initial_overlap * radius are refused, with an
 // InputError naming `file`: grains in slots >= first_checked against every grain and wall,
 // every grain against the walls of bodies. Pairs meet across the faces of a periodic `box`.
