@@ -42,6 +42,11 @@ if(REGOLITH_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address)
 endif()
+# Math functions need not set errno, and floating-point operations may be evaluated
+# speculatively (nothing here reads errno after a math call or traps on floating-point
+# exceptions; NaN and infinity keep their IEEE meaning): GCC then inlines sqrt without its error
+# path and turns the contact kernel's branches into selects (tests/bench/README.md, round 7).
+list(APPEND REGOLITH_COMPILE_OPTIONS -fno-math-errno -fno-trapping-math)
 if(REGOLITH_NATIVE)
   list(APPEND REGOLITH_COMPILE_OPTIONS -march=native)
 endif()
@@ -196,7 +201,10 @@ if(REGOLITH_BUILD_TESTS)
   add_executable(regolith_tests ${REGOLITH_TEST_SOURCES})
   target_link_libraries(regolith_tests PRIVATE regolith_lib GTest::gtest GTest::gtest_main)
   include(GoogleTest)
-  gtest_discover_tests(regolith_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+  # (threads waiting at a barrier spin only briefly, as `regolith` has them do: src/app/main.cpp;
+  # libgomp's long default spin makes 2-thread tests crawl beside other tests)
+  gtest_discover_tests(regolith_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "unit" ENVIRONMENT "GOMP_SPINCOUNT=1000")
   # tools/make_body_assets.py: its integrals against closed forms, its files against the presets
   add_test(NAME tools.make_body_assets
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/unit/test_make_body_assets.py

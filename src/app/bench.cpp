@@ -18,6 +18,7 @@
 #include "app/progress.hpp"
 #include "core/error.hpp"
 #include "io/scenario_reader.hpp"
+#include "sim/force_passes.hpp"
 #include "sim/setup.hpp"
 #include "walls/mesh_contact.hpp"
 
@@ -200,6 +201,7 @@ int command_bench(const BenchOptions& o) {
     std::printf("bench: case %s ('%s')\n", s.path.string().c_str(), s.name.c_str());
   }
   s.adapt_threads = o.adapt_threads;
+  if (o.scalar_pairs) set_pair_kernel(PairKernel::kScalar);
   ProgressLine settle_line("settling bench bed", s.bed.settle_time_max, 2.0);
   Setup setup =
       build_setup(s, o.threads, [&](SettlePhase, double t, long long step, double ke, double thr) {
@@ -228,6 +230,7 @@ int command_bench(const BenchOptions& o) {
                                       [](const Wall& w) { return w.shape == WallShape::kMesh; });
   std::printf("bench: %zu grains, %d threads, %d steps in %.3f s after %d untimed (%s)\n",
               sim.grains.size(), o.threads, o.steps, wall, warmup, grain_origin(s, setup).c_str());
+  std::printf("grain-grain kernel: %s\n", pair_kernel_name(sim.pair_table()).c_str());
   std::printf("contacts per grain: %.2f (grain-grain pairs and wall contacts, counted once)\n",
               contacts / o.steps / n);
   std::printf("wall%s contacts per step: %.0f\n", mesh_walls ? " (mesh)" : "",

@@ -39,6 +39,8 @@ struct BenchOptions {
   // each step on the fastest of 1 .. threads (sim/thread_governor.hpp), as a run does; off by
   // default, so that a figure is for the stated thread count
   bool adapt_threads = false;
+  // grain-grain contacts one at a time even where the batched kernel applies (an A/B of the two)
+  bool scalar_pairs = false;
 };
 int command_bench(const BenchOptions& o);
 

@@ -104,6 +104,9 @@ int main(int argc, char** argv) {
   bench_cmd->add_flag("--adapt-threads", bench.adapt_threads,
                       "run each step on the fastest of 1 .. --threads threads, as `run` does "
                       "(simulation.adapt_threads); without it every step uses --threads");
+  bench_cmd->add_flag("--scalar-pairs", bench.scalar_pairs,
+                      "compute grain-grain contacts one at a time, not side by side (the same "
+                      "results; for timing the two)");
   bench_cmd->add_option("--steps", bench.steps, "timed steps")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

@@ -3,11 +3,14 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 
+#include "granular/contact_batch.hpp"
 #include "granular/contact_kernel.hpp"
 #include "granular/pair_geometry.hpp"
 
@@ -105,6 +108,163 @@ REGOLITH_FLATTEN PassStats pair_rows(Particles& p, NeighbourList& list, const Pa
   return st;
 }
 
+// pair_rows for a law the batched kernel serves (granular/contact_batch.hpp): each row's
+// entries within reach are gathered kBatchLanes at a time, computed side by side, then added to
+// the grains' forces and torques in the order of pair_rows, with its arithmetic: the same
+// results bit for bit (tests/unit/test_contact_batch.cpp).
+template <class Law>
+REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
+                                             const PassContext& ctx, const std::uint32_t* rows,
+                                             std::size_t count) {
+  constexpr bool kRolling = std::is_same_v<typename Law::Rolling, SdsRolling>;
+  PassStats st;
+  const Vec3* x = p.position.data();
+  const Vec3* v = p.velocity.data();
+  const Vec3* w = p.spin.data();
+  const double* r = p.radius.data();
+  const double* inv_mass = p.inv_mass.data();
+  Vec3* force = p.force.data();
+  Vec3* torque = p.torque.data();
+  const HistoryLayout layout = law_history_layout<Law>(list.history.layout());
+  const ContactHistory fresh;
+  const PairSpace space = ctx.space;
+  ContactBatch b{};  // (lanes left unused by a last, short batch keep defined values)
+  std::uint32_t lane_i[kBatchLanes], lane_j[kBatchLanes];
+  double* lane_entry[kBatchLanes];
+  bool lane_begun[kBatchLanes];
+  // the row being summed, as pair_rows sums it before adding it to its grain
+  std::uint32_t row = ~std::uint32_t(0);
+  Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+  const auto add_row = [&] {
+    if (row == ~std::uint32_t(0)) return;
+    force[row] += fi;
+    torque[row] += ti;
+  };
+  const auto run = [&](int lanes) {
+    for (int l = lanes; l < kBatchLanes; ++l) {  // apart: not touching
+      b.dist2[l] = 1.0;
+      b.ri[l] = b.rj[l] = 0.0;
+    }
+    batch_kernel<kRolling>(b, ctx.dt);
+    for (int l = 0; l < lanes; ++l) {
+      if (lane_i[l] != row) {
+        add_row();
+        row = lane_i[l];
+        fi.setZero();
+        ti.setZero();
+      }
+      double* entry = lane_entry[l];
+      if (b.touching[l] == 0.0) {
+        if (lane_begun[l]) store_history(layout, fresh, entry);
+        continue;
+      }
+      entry[layout.tangential] = b.tx[l];
+      entry[layout.tangential + 1] = b.ty[l];
+      entry[layout.tangential + 2] = b.tz[l];
+      if constexpr (kRolling) {
+        entry[layout.rolling] = b.rx[l];
+        entry[layout.rolling + 1] = b.ry[l];
+        entry[layout.rolling + 2] = b.rz[l];
+      }
+      entry[layout.closing] = b.closing[l];
+      const std::uint32_t j = lane_j[l];
+      const Vec3 f(b.fx[l], b.fy[l], b.fz[l]);
+      fi += f;
+      ti += Vec3(b.tix[l], b.tiy[l], b.tiz[l]);
+      force[j] -= f;
+      torque[j] += Vec3(b.tjx[l], b.tjy[l], b.tjz[l]);
+      ++st.contacts;
+      note_overlap_ratio(st.max_overlap_ratio, b.overlap[l], std::min(b.ri[l], b.rj[l]));
+    }
+  };
+  int n = 0;
+  for (std::size_t q = 0; q < count; ++q) {
+    const std::uint32_t i = rows[q];
+    const std::uint32_t k0 = list.row_start[i], k1 = list.row_start[i + 1];
+    if (k0 == k1) continue;
+    const Vec3 xi = x[i], vi = v[i], wi = w[i];
+    const double ri = r[i], inv_mass_i = inv_mass[i];
+    const PairParams* row_params = ctx.pair_table + p.material[i] * ctx.n_materials;
+    for (std::uint32_t k = k0; k < k1; ++k) {
+      const std::uint32_t j = list.partner[k];
+      const Vec3 d = space.displacement(xi, x[j]);
+      const double dist2 = d.squaredNorm();
+      const double rsum = ri + r[j];
+      const double reach = rsum + ctx.pair_gap_reach + ctx.bond_reach;
+      double* entry = list.history.at(k);
+      if (dist2 >= reach * reach) {
+        if (entry[layout.closing] == entry[layout.closing]) store_history(layout, fresh, entry);
+        continue;
+      }
+      const PairParams& pp = row_params[p.material[j]];
+      const Vec3 dv = PairSpace::relative_velocity(vi, v[j]);
+      const Vec3& wj = w[j];
+      b.dx[n] = d.x(), b.dy[n] = d.y(), b.dz[n] = d.z(), b.dist2[n] = dist2;
+      b.ri[n] = ri, b.rj[n] = r[j];
+      b.vx[n] = dv.x(), b.vy[n] = dv.y(), b.vz[n] = dv.z();
+      b.wix[n] = wi.x(), b.wiy[n] = wi.y(), b.wiz[n] = wi.z();
+      b.wjx[n] = wj.x(), b.wjy[n] = wj.y(), b.wjz[n] = wj.z();
+      b.inv_mass[n] = inv_mass_i + inv_mass[j];
+      b.k_n[n] = pp.k_n, b.damp_n[n] = pp.damp_n, b.k_t[n] = pp.k_t, b.damp_t[n] = pp.damp_t;
+      b.mu_s[n] = pp.mu_s, b.k_r[n] = pp.k_r, b.damp_r[n] = pp.damp_r, b.mu_r[n] = pp.mu_r;
+      b.tx[n] = entry[layout.tangential], b.ty[n] = entry[layout.tangential + 1],
+      b.tz[n] = entry[layout.tangential + 2];
+      if constexpr (kRolling) {
+        b.rx[n] = entry[layout.rolling], b.ry[n] = entry[layout.rolling + 1],
+        b.rz[n] = entry[layout.rolling + 2];
+      }
+      b.closing[n] = entry[layout.closing];
+      lane_begun[n] = b.closing[n] == b.closing[n];
+      lane_i[n] = i, lane_j[n] = j, lane_entry[n] = entry;
+      if (++n == kBatchLanes) {
+        run(n);
+        n = 0;
+      }
+    }
+  }
+  if (n > 0) run(n);
+  add_row();
+  return st;
+}
+
+// The same for CPUs with AVX2 (four doubles a vector instruction; no fused multiply-add, which
+// would change the round-off): chosen at run time, so the generic build keeps running anywhere.
+#if defined(__x86_64__) && !defined(__AVX2__) && !defined(REGOLITH_SANITIZE_BUILD)
+#define REGOLITH_BATCH_AVX2 1
+template <class Law>
+[[gnu::target("avx2")]] REGOLITH_FLATTEN PassStats pair_rows_batched_avx2(Particles& p,
+                                                                          NeighbourList& list,
+                                                                          const PassContext& ctx,
+                                                                          const std::uint32_t* rows,
+                                                                          std::size_t count) {
+  return pair_rows_batched<Law>(p, list, ctx, rows, count);
+}
+bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
+
+std::atomic<PairKernel> g_pair_kernel{PairKernel::kAuto};
+
+using RowsFn = PassStats (*)(Particles&, NeighbourList&, const PassContext&, const std::uint32_t*,
+                             std::size_t);
+
+// The rows function of a pass for `Law`: batched where the law and the choice allow it.
+template <class Law>
+RowsFn rows_fn() {
+  if constexpr (kBatchable<Law>) {
+    const PairKernel choice = g_pair_kernel.load(std::memory_order_relaxed);
+    if (choice != PairKernel::kScalar) {
+#if defined(REGOLITH_BATCH_AVX2)
+      if (choice == PairKernel::kAuto && cpu_has_avx2()) return pair_rows_batched_avx2<Law>;
+#endif
+      return pair_rows_batched<Law>;
+    }
+  }
+  return pair_rows<Law>;
+}
+
 // All rows: the slabs of the neighbour list in three colours, the slabs of one colour side by
 // side (no two write the same grain: neighbour_list.hpp), then the rows of the large grains.
 // Every grain receives its contributions in an order fixed by the list alone: bit-identical
@@ -128,6 +288,7 @@ PassStats pair_pass(Particles& p, NeighbourList& list, const PassContext& ctx) {
   // descheduled partner), so the pass waits only where it must: between colours, and before the
   // large grains if there are any; the region's end waits for the last colour.
   const bool any_large = !large.empty();
+  const RowsFn rows = rows_fn<Law>();
 #pragma omp parallel num_threads(threads) reduction(+ : contacts) reduction(max : max_ratio)
   {
     const int t = omp_get_thread_num();
@@ -135,7 +296,7 @@ PassStats pair_pass(Particles& p, NeighbourList& list, const PassContext& ctx) {
       for (long u; (u = work[colour].next(t)) >= 0;) {
         const long s = colour + 3 * u;
         const std::uint32_t b = list.slab_start[s], e = list.slab_start[s + 1];
-        const PassStats st = pair_rows<Law>(p, list, ctx, list.slab_rows.data() + b, e - b);
+        const PassStats st = rows(p, list, ctx, list.slab_rows.data() + b, e - b);
         contacts += st.contacts;
         max_ratio = std::max(max_ratio, st.max_overlap_ratio);
       }
@@ -147,7 +308,7 @@ PassStats pair_pass(Particles& p, NeighbourList& list, const PassContext& ctx) {
     if (any_large) {
 #pragma omp single nowait
       {
-        const PassStats st = pair_rows<Law>(p, list, ctx, large.data(), large.size());
+        const PassStats st = rows(p, list, ctx, large.data(), large.size());
         contacts += st.contacts;
         max_ratio = std::max(max_ratio, st.max_overlap_ratio);
       }
@@ -541,6 +702,14 @@ Passes passes_for(const std::vector<PairParams>& table) {
   return passes_for(table, std::make_index_sequence<std::tuple_size_v<Compiled>>{});
 }
 
+// Whether `pass` is the pair pass of a compiled law the batched kernel serves.
+template <std::size_t... K>
+bool batchable_pass(PairPass pass, std::index_sequence<K...>) {
+  return ((kBatchable<std::tuple_element_t<K, Compiled>> &&
+           pass == pair_pass<std::tuple_element_t<K, Compiled>>) ||
+          ...);
+}
+
 }  // namespace
 
 PairPass pair_pass_for(const std::vector<PairParams>& table) {
@@ -557,6 +726,21 @@ bool compiled_combination(const std::vector<PairParams>& table) {
 }
 GroupPass group_pass_for(const std::vector<PairParams>& table) {
   return passes_for(table).group;
+}
+
+void set_pair_kernel(PairKernel k) {
+  g_pair_kernel.store(k, std::memory_order_relaxed);
+}
+
+std::string pair_kernel_name(const std::vector<PairParams>& table) {
+  const bool batchable = batchable_pass(passes_for(table).pair,
+                                        std::make_index_sequence<std::tuple_size_v<Compiled>>{});
+  const PairKernel choice = g_pair_kernel.load(std::memory_order_relaxed);
+  if (!batchable || choice == PairKernel::kScalar) return "scalar";
+#if defined(REGOLITH_BATCH_AVX2)
+  if (choice == PairKernel::kAuto && cpu_has_avx2()) return "batched, AVX2";
+#endif
+  return "batched";
 }
 
 }  // namespace regolith

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "../core/work_ranges.hpp"
@@ -82,5 +83,16 @@ WallPass wall_pass_for(const std::vector<PairParams>& table);
 MeshPass mesh_pass_for(const std::vector<PairParams>& table);
 GroupPass group_pass_for(const std::vector<PairParams>& table);
 bool compiled_combination(const std::vector<PairParams>& table);
+
+// How the grain-grain pass computes its contacts: `kAuto` side by side for the laws the batched
+// kernel serves (granular/contact_batch.hpp: Hooke, linear history, no or sds rolling, no
+// twisting or cohesion; with AVX2 where the CPU has it), one at a time for the others; `kScalar`
+// one at a time always; `kBatchedGeneric` side by side without AVX2. All give the same results
+// bit for bit; the choice is process-wide, for tests and benchmarks (`regolith bench
+// --scalar-pairs`).
+enum class PairKernel { kAuto, kScalar, kBatchedGeneric };
+void set_pair_kernel(PairKernel k);
+// "batched, AVX2", "batched" or "scalar": what the pass for `table` uses.
+std::string pair_kernel_name(const std::vector<PairParams>& table);
 
 }  // namespace regolith
