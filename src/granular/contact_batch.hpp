@@ -98,14 +98,21 @@ inline void history_spring(double& sx, double& sy, double& sz, double nx, double
 }  // namespace batch_detail
 
 // The lanes [0, kBatchLanes) of `b`: kinematics, normal force resolved within the step, the
-// tangential spring and (kRolling) the rolling spring, the torques. A lane that does not touch
-// within the step (touching = 0) has meaningless outputs and history: the caller resets it.
-template <bool kRolling>
-inline void batch_kernel(ContactBatch& b, double dt) {
+// tangential spring and (kRolling) the rolling spring, the torques. With kOnePair every lane's
+// pair has the parameters `one` (a single material: the batch's parameter lanes are not read),
+// else each lane's are in the batch. A lane that does not touch within the step (touching = 0)
+// has meaningless outputs and history: the caller resets it.
+template <bool kRolling, bool kOnePair>
+inline void batch_kernel(ContactBatch& b, const PairParams& one, double dt) {
   namespace d = batch_detail;
   const double half_dt = 0.5 * dt;
 #pragma omp simd
   for (int l = 0; l < kBatchLanes; ++l) {
+    const double k_n = kOnePair ? one.k_n : b.k_n[l], damp_n = kOnePair ? one.damp_n : b.damp_n[l];
+    const double k_t = kOnePair ? one.k_t : b.k_t[l], damp_t = kOnePair ? one.damp_t : b.damp_t[l];
+    const double mu_s = kOnePair ? one.mu_s : b.mu_s[l];
+    const double k_r = kOnePair ? one.k_r : b.k_r[l], damp_r = kOnePair ? one.damp_r : b.damp_r[l];
+    const double mu_r = kOnePair ? one.mu_r : b.mu_r[l];
     // kinematics (force_passes.cpp, pair_rows): contact point halfway through the overlap
     const double dist = std::sqrt(b.dist2[l]);
     const double overlap = (b.ri[l] + b.rj[l]) - dist;
@@ -125,19 +132,19 @@ inline void batch_kernel(ContactBatch& b, double dt) {
     double frac, x_mid;
     d::overlap_in_interval(overlap, u_half, half_dt, frac, x_mid);
     const double closing = b.closing[l];
-    const double c_per_mu = b.damp_n[l] * sqrt_mu * inv_mu;
-    const double du = 0.5 * (u_half - closing) * (1.0 - c_per_mu * dt) -
-                      half_dt * dt * b.k_n[l] * inv_mu * u_half;
+    const double c_per_mu = damp_n * sqrt_mu * inv_mu;
+    const double du =
+        0.5 * (u_half - closing) * (1.0 - c_per_mu * dt) - half_dt * dt * k_n * inv_mu * u_half;
     const double u = closing == closing ? u_half + du : u_half;
     double frac_u, x_u;
     d::overlap_in_interval(overlap, u, half_dt, frac_u, x_u);
-    const double fn_u = frac_u * (b.k_n[l] * x_u + b.damp_n[l] * sqrt_mu * u);
+    const double fn_u = frac_u * (k_n * x_u + damp_n * sqrt_mu * u);
     const double fn = frac_u > 0.0 ? fn_u : 0.0;
     const double load = std::abs(fn);
     double fx = -fn * nx, fy = -fn * ny, fz = -fn * nz;
     double gx, gy, gz;
-    d::history_spring(b.tx[l], b.ty[l], b.tz[l], nx, ny, nz, utx, uty, utz, b.k_t[l],
-                      b.damp_t[l] * sqrt_mu, b.mu_s[l] * load, dt, gx, gy, gz);
+    d::history_spring(b.tx[l], b.ty[l], b.tz[l], nx, ny, nz, utx, uty, utz, k_t, damp_t * sqrt_mu,
+                      mu_s * load, dt, gx, gy, gz);
     fx += gx;
     fy += gy;
     fz += gz;
@@ -149,8 +156,8 @@ inline void batch_kernel(ContactBatch& b, double dt) {
       const double vrx = -reff * (sy * nz - sz * ny), vry = -reff * (sz * nx - sx * nz),
                    vrz = -reff * (sx * ny - sy * nx);
       double hx, hy, hz;
-      d::history_spring(b.rx[l], b.ry[l], b.rz[l], nx, ny, nz, vrx, vry, vrz, b.k_r[l],
-                        b.damp_r[l] * sqrt_mu, b.mu_r[l] * load, dt, hx, hy, hz);
+      d::history_spring(b.rx[l], b.ry[l], b.rz[l], nx, ny, nz, vrx, vry, vrz, k_r, damp_r * sqrt_mu,
+                        mu_r * load, dt, hx, hy, hz);
       cx += reff * (ny * hz - nz * hy);
       cy += reff * (nz * hx - nx * hz);
       cz += reff * (nx * hy - ny * hx);

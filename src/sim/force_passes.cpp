@@ -112,11 +112,12 @@ REGOLITH_FLATTEN PassStats pair_rows(Particles& p, NeighbourList& list, const Pa
 // entries within reach are gathered kBatchLanes at a time, computed side by side, then added to
 // the grains' forces and torques in the order of pair_rows, with its arithmetic: the same
 // results bit for bit (tests/unit/test_contact_batch.cpp).
-template <class Law>
+template <class Law, bool kOnePair>
 REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
                                              const PassContext& ctx, const std::uint32_t* rows,
                                              std::size_t count) {
   constexpr bool kRolling = std::is_same_v<typename Law::Rolling, SdsRolling>;
+  const PairParams& one = ctx.pair_table[0];
   PassStats st;
   const Vec3* x = p.position.data();
   const Vec3* v = p.velocity.data();
@@ -145,7 +146,7 @@ REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
       b.dist2[l] = 1.0;
       b.ri[l] = b.rj[l] = 0.0;
     }
-    batch_kernel<kRolling>(b, ctx.dt);
+    batch_kernel<kRolling, kOnePair>(b, one, ctx.dt);
     for (int l = 0; l < lanes; ++l) {
       if (lane_i[l] != row) {
         add_row();
@@ -184,7 +185,8 @@ REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
     if (k0 == k1) continue;
     const Vec3 xi = x[i], vi = v[i], wi = w[i];
     const double ri = r[i], inv_mass_i = inv_mass[i];
-    const PairParams* row_params = ctx.pair_table + p.material[i] * ctx.n_materials;
+    [[maybe_unused]] const PairParams* row_params =
+        ctx.pair_table + p.material[i] * ctx.n_materials;
     for (std::uint32_t k = k0; k < k1; ++k) {
       const std::uint32_t j = list.partner[k];
       const Vec3 d = space.displacement(xi, x[j]);
@@ -192,11 +194,11 @@ REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
       const double rsum = ri + r[j];
       const double reach = rsum + ctx.pair_gap_reach + ctx.bond_reach;
       double* entry = list.history.at(k);
+      const bool begun = entry[layout.closing] == entry[layout.closing];
       if (dist2 >= reach * reach) {
-        if (entry[layout.closing] == entry[layout.closing]) store_history(layout, fresh, entry);
+        if (begun) store_history(layout, fresh, entry);
         continue;
       }
-      const PairParams& pp = row_params[p.material[j]];
       const Vec3 dv = PairSpace::relative_velocity(vi, v[j]);
       const Vec3& wj = w[j];
       b.dx[n] = d.x(), b.dy[n] = d.y(), b.dz[n] = d.z(), b.dist2[n] = dist2;
@@ -205,8 +207,11 @@ REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
       b.wix[n] = wi.x(), b.wiy[n] = wi.y(), b.wiz[n] = wi.z();
       b.wjx[n] = wj.x(), b.wjy[n] = wj.y(), b.wjz[n] = wj.z();
       b.inv_mass[n] = inv_mass_i + inv_mass[j];
-      b.k_n[n] = pp.k_n, b.damp_n[n] = pp.damp_n, b.k_t[n] = pp.k_t, b.damp_t[n] = pp.damp_t;
-      b.mu_s[n] = pp.mu_s, b.k_r[n] = pp.k_r, b.damp_r[n] = pp.damp_r, b.mu_r[n] = pp.mu_r;
+      if constexpr (!kOnePair) {
+        const PairParams& pp = row_params[p.material[j]];
+        b.k_n[n] = pp.k_n, b.damp_n[n] = pp.damp_n, b.k_t[n] = pp.k_t, b.damp_t[n] = pp.damp_t;
+        b.mu_s[n] = pp.mu_s, b.k_r[n] = pp.k_r, b.damp_r[n] = pp.damp_r, b.mu_r[n] = pp.mu_r;
+      }
       b.tx[n] = entry[layout.tangential], b.ty[n] = entry[layout.tangential + 1],
       b.tz[n] = entry[layout.tangential + 2];
       if constexpr (kRolling) {
@@ -214,7 +219,7 @@ REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
         b.rz[n] = entry[layout.rolling + 2];
       }
       b.closing[n] = entry[layout.closing];
-      lane_begun[n] = b.closing[n] == b.closing[n];
+      lane_begun[n] = begun;
       lane_i[n] = i, lane_j[n] = j, lane_entry[n] = entry;
       if (++n == kBatchLanes) {
         run(n);
@@ -231,13 +236,13 @@ REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
 // would change the round-off): chosen at run time, so the generic build keeps running anywhere.
 #if defined(__x86_64__) && !defined(__AVX2__) && !defined(REGOLITH_SANITIZE_BUILD)
 #define REGOLITH_BATCH_AVX2 1
-template <class Law>
+template <class Law, bool kOnePair>
 [[gnu::target("avx2")]] REGOLITH_FLATTEN PassStats pair_rows_batched_avx2(Particles& p,
                                                                           NeighbourList& list,
                                                                           const PassContext& ctx,
                                                                           const std::uint32_t* rows,
                                                                           std::size_t count) {
-  return pair_rows_batched<Law>(p, list, ctx, rows, count);
+  return pair_rows_batched<Law, kOnePair>(p, list, ctx, rows, count);
 }
 bool cpu_has_avx2() {
   static const bool has = __builtin_cpu_supports("avx2");
@@ -250,16 +255,19 @@ std::atomic<PairKernel> g_pair_kernel{PairKernel::kAuto};
 using RowsFn = PassStats (*)(Particles&, NeighbourList&, const PassContext&, const std::uint32_t*,
                              std::size_t);
 
-// The rows function of a pass for `Law`: batched where the law and the choice allow it.
+// The rows function of a pass for `Law`: batched where the law and the choice allow it, with
+// the parameters of the one pair of a single material held outside the lanes.
 template <class Law>
-RowsFn rows_fn() {
+RowsFn rows_fn(std::size_t n_materials) {
   if constexpr (kBatchable<Law>) {
     const PairKernel choice = g_pair_kernel.load(std::memory_order_relaxed);
+    const bool one = n_materials == 1;
     if (choice != PairKernel::kScalar) {
 #if defined(REGOLITH_BATCH_AVX2)
-      if (choice == PairKernel::kAuto && cpu_has_avx2()) return pair_rows_batched_avx2<Law>;
+      if (choice == PairKernel::kAuto && cpu_has_avx2())
+        return one ? pair_rows_batched_avx2<Law, true> : pair_rows_batched_avx2<Law, false>;
 #endif
-      return pair_rows_batched<Law>;
+      return one ? pair_rows_batched<Law, true> : pair_rows_batched<Law, false>;
     }
   }
   return pair_rows<Law>;
@@ -288,7 +296,7 @@ PassStats pair_pass(Particles& p, NeighbourList& list, const PassContext& ctx) {
   // descheduled partner), so the pass waits only where it must: between colours, and before the
   // large grains if there are any; the region's end waits for the last colour.
   const bool any_large = !large.empty();
-  const RowsFn rows = rows_fn<Law>();
+  const RowsFn rows = rows_fn<Law>(ctx.n_materials);
 #pragma omp parallel num_threads(threads) reduction(+ : contacts) reduction(max : max_ratio)
   {
     const int t = omp_get_thread_num();
