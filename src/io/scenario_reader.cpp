@@ -1692,7 +1692,16 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
         const toml::table* t = w.as_table();
         if (t && t->contains("body") && dynamic.count((*t)["body"].value_or(std::string())))
           continue;
-        kept.push_back(w);
+        if (!t) {
+          kept.push_back(w);
+          continue;
+        }
+        // (a plane's contact with bodies, body_contact and body_k_n, makes no other bed: a bed
+        // saved before those keys existed is still this one)
+        toml::table grains_see = *t;
+        grains_see.erase("body_contact");
+        grains_see.erase("body_k_n");
+        kept.push_back(grains_see);
       }
       inputs.insert("walls", kept);
     }

@@ -144,6 +144,20 @@ TEST(ScenarioBodies, BodiesWallsAndJointsAreRead) {
   fs::remove(p);
 }
 
+// A floor's contact with bodies (body_contact, body_k_n) makes no other settled bed: a bed saved
+// before those keys existed, or for a run without bodies, is reused; a moved floor is not.
+TEST(ScenarioBodies, BodyContactOfAPlaneIsNotInTheBedsFingerprint) {
+  const fs::path p = fs::path(REGOLITH_SOURCE_DIR) / "scenarios" / "settle_bed.toml";
+  const Scenario plain = load_scenario(p, {});
+  const Scenario with_contact =
+      load_scenario(p, {"walls.0.body_contact=true", "walls.0.body_k_n=5e4"});
+  const Scenario moved = load_scenario(p, {"walls.0.point=[0.0,0.0,-0.01]"});
+  ASSERT_TRUE(with_contact.walls[0].body_contact);
+  EXPECT_EQ(with_contact.bed_inputs, plain.bed_inputs);
+  EXPECT_NE(moved.bed_inputs, plain.bed_inputs);
+  EXPECT_EQ(plain.bed_inputs.find("body_contact"), std::string::npos);
+}
+
 TEST(ScenarioBodies, JointToKinematicBodyIsRefused) {
   std::string text = kScenario;
   text.replace(text.find("body_a = \"spacecraft\""), 21, "body_a = \"turntable\" ");
