@@ -5,7 +5,8 @@
 # friction, saved in out/beds/bn_*), JOBS runs side by side on one thread each, then
 # tools/brazil_nut.py on each run and a table of the rise speeds (mean and standard deviation
 # over the seeds) in out/brazil_nut_sweep/summary.txt (all runs in the folder so far).
-#   MU_S="0.8 1.3" MU_R="0.2" SEEDS="1 2 3" DURATION=10 GRAVITY=1 JOBS=2 tools/brazil_nut_sweep.sh
+#   MU_S="0.8 1.3" MU_R="0.2" SEEDS="1 2 3" DURATION=10 GRAVITY=1 JOBS=2 \
+#     BOUNDARIES="walls periodic" tools/brazil_nut_sweep.sh
 # Defaults as shown: 12 runs of ~4 minutes on one core each (1000 grains, 150 oscillations).
 # GRAVITY: factors f of 1 g (thesis Sec. 2.4.3: 1e-4 g). At f the floor's angular frequency is
 # 93.9 sqrt(f) rad/s, so Gamma = A omega^2 / g stays 9 with A = 1 cm, and k_n and dt follow the
@@ -19,7 +20,7 @@ mu_s=${MU_S:-0.8 1.3}; mu_r=${MU_R:-0.2}; seeds=${SEEDS:-1 2 3}; duration=${DURA
 gravity=${GRAVITY:-1}
 out=out/brazil_nut_sweep; mkdir -p "$out" out/beds
 list=()
-for b in walls periodic; do
+for b in ${BOUNDARIES:-walls periodic}; do
   for m in $mu_s; do
     for r in $mu_r; do
       for s in $seeds; do for g in $gravity; do list+=("$b $m $r $s $g"); done; done

@@ -239,6 +239,10 @@ bool starts_with_digit(const std::string& s) {
 struct LammpsHeader {
   std::int64_t atoms = -1;
   std::int64_t atom_types = -1;
+  // the box, for image flags: LAMMPS' defaults when a line is missing (read_data: -0.5 0.5 along
+  // each axis, no tilt)
+  double lo[3] = {-0.5, -0.5, -0.5}, hi[3] = {0.5, 0.5, 0.5};
+  double xy = 0, xz = 0, yz = 0;  // tilt factors of a restricted triclinic box
 };
 
 // One header line "values keyword": the keywords of read_data, those that do not concern
@@ -264,9 +268,19 @@ void read_header_line(const fs::path& path, std::size_t line,
   } else if (keyword == "atom types") {
     h.atom_types = count_value();
   } else if (keyword == "xlo xhi" || keyword == "ylo yhi" || keyword == "zlo zhi") {
-    expect(2);  // the box: regolith's walls bound the grains instead
+    // the box: regolith's walls bound the grains; its lengths unwrap positions with image flags
+    expect(2);
+    const int a = keyword[0] - 'x';
+    h.lo[a] = parse_number(path, values[0], line, 1, keyword);
+    h.hi[a] = parse_number(path, values[1], line, 2, keyword);
+    if (!(h.hi[a] > h.lo[a]))
+      fail(path, at + "'" + keyword + "' = " + values[0] + " " + values[1] +
+                     ": the upper bound must exceed the lower");
   } else if (keyword == "xy xz yz") {
     expect(3);  // a restricted triclinic box: positions are still Cartesian
+    h.xy = parse_number(path, values[0], line, 1, keyword);
+    h.xz = parse_number(path, values[1], line, 2, keyword);
+    h.yz = parse_number(path, values[2], line, 3, keyword);
   } else if (keyword == "bonds" || keyword == "angles" || keyword == "dihedrals" ||
              keyword == "impropers" || keyword == "ellipsoids" || keyword == "lines" ||
              keyword == "triangles" || keyword == "bodies") {
@@ -411,11 +425,19 @@ GrainFile read_lammps(const fs::path& path, std::istream& in) {
         g.density = number(3);
         require_positive(path, g.density, v[3], line, 4, names[3], "kg/m^3");
         g.position = Vec3(number(4), number(5), number(6));
-        for (std::size_t c = 7; c < v.size(); ++c)
-          if (parse_integer(path, v[c], line, c + 1, names[c]) != 0)
-            fail(path, where(line, c + 1, names[c]) + " = " + v[c] +
-                           ": must be 0: write the data file with unwrapped positions and zero "
-                           "image flags (a scenario's [periodic] box wraps them itself)");
+        if (v.size() == 10) {
+          // image flags: the periods of the box the atom has crossed; the unwrapped position is
+          // x + nx Lx + ny xy + nz xz, y + ny Ly + nz yz, z + nz Lz (LAMMPS documentation,
+          // read_data "image flags" and Howto triclinic; Domain::unmap's convention), which a
+          // scenario's [periodic] box wraps again into itself, counting the periods
+          double n[3];
+          for (int a = 0; a < 3; ++a)
+            n[a] = double(parse_integer(path, v[7 + a], line, 8 + a, names[7 + a]));
+          Vec3& x = g.position;
+          x.x() += n[0] * (h.hi[0] - h.lo[0]) + n[1] * h.xy + n[2] * h.xz;
+          x.y() += n[1] * (h.hi[1] - h.lo[1]) + n[2] * h.yz;
+          x.z() += n[2] * (h.hi[2] - h.lo[2]);
+        }
         out.grains.push_back(std::move(g));
       }
       std::vector<IdLine> ids(out.grains.size());

@@ -39,9 +39,9 @@ struct GrainFile {
 // Reads `.csv` or `.data` (by the extension). Throws InputError naming the file and, for a bad
 // value, the line and column: a missing file, an unknown extension, a missing or unknown column,
 // a value that is not a number or not finite, a radius (diameter) or density <= 0, a line with
-// the wrong number of fields, a count that differs from the header's, duplicate ids, non-zero
-// LAMMPS image flags (regolith has no periodic boundaries), a file of another atom style or of
-// LAMMPS units other than si.
+// the wrong number of fields, a count that differs from the header's, duplicate ids, a file of
+// another atom style or of LAMMPS units other than si. LAMMPS image flags unwrap the positions
+// with the file's box (its lengths and tilt factors).
 GrainFile read_grain_file(const std::filesystem::path& path);
 
 // Throws InputError unless the name ends in .csv or .data.

@@ -211,6 +211,41 @@ TEST_F(GrainFileTest, LammpsDataIsReadToTheNumbersInTheFile) {
   for (const GrainSpec& g : one.file_grains) EXPECT_EQ(g.material, one.material_index.at("steel"));
 }
 
+// Image flags unwrap a position with the file's box, as LAMMPS unwraps it: x + nx Lx + ny xy +
+// nz xz, y + ny Ly + nz yz, z + nz Lz (a box 0.1 x 0.2 x 0.3 m, tilted xy = 0.01, xz = 0.02,
+// yz = 0.03); without box lines LAMMPS' default box, 1 m along each axis.
+TEST_F(GrainFileTest, LammpsImageFlagsUnwrapWithTheFilesBox) {
+  const GrainFile f = read_grain_file(write("periodic.data", R"(image flags of a periodic run
+
+2 atoms
+1 atom types
+0.0 0.1 xlo xhi
+-0.1 0.1 ylo yhi
+0.0 0.3 zlo zhi
+0.01 0.02 0.03 xy xz yz
+
+Atoms # sphere
+
+1 1 0.002 2500 0.05 0.01 0.002 0 0 0
+2 1 0.002 2500 0.05 0.01 0.002 2 -1 1
+)"));
+  ASSERT_EQ(f.grains.size(), 2u);
+  EXPECT_EQ(f.grains[0].position, Vec3(0.05, 0.01, 0.002));
+  const Vec3 expected(0.05 + 2 * 0.1 - 1 * 0.01 + 1 * 0.02, 0.01 - 1 * 0.2 + 1 * 0.03,
+                      0.002 + 1 * 0.3);
+  EXPECT_LT((f.grains[1].position - expected).norm(), 1e-15);
+  const GrainFile d = read_grain_file(write("default_box.data", R"(no box lines
+
+1 atoms
+1 atom types
+
+Atoms
+
+1 1 0.002 2500 0.25 0.0 0.0 -1 0 3
+)"));
+  EXPECT_EQ(d.grains[0].position, Vec3(-0.75, 0.0, 3.0));
+}
+
 TEST_F(GrainFileTest, PeerBenchmarkBedIsRead) {
   // the layout tests/bench/peers/gen_bed.py writes for LAMMPS and LIGGGHTS: no style comment,
   // no image flags, no Velocities section
@@ -267,8 +302,8 @@ TEST_F(GrainFileTest, BadFilesAreRefusedNamingLineAndColumn) {
        "line 9, column 3 (diameter) = 0: must be > 0"},
       {"d.data", header + "1 1 0.002 2500 0 0 0\n2 1 0.002 -5 0 0 1\n",
        "line 9, column 4 (density) = -5: must be > 0"},
-      {"e.data", header + "1 1 0.002 2500 0 0 0 0 0 0\n2 1 0.002 2500 0 0 1 1 0 0\n",
-       "line 9, column 8 (nx) = 1: must be 0: write the data file with unwrapped positions"},
+      {"e.data", header + "1 1 0.002 2500 0 0 0 0 0 0\n2 1 0.002 2500 0 0 1 0.5 0 0\n",
+       "line 9, column 8 (nx): \"0.5\" is not an integer"},
       {"f.data", header + "1 1 0.002 2500 0 0 0\n2 2 0.002 2500 0 0 1\n",
        "line 9, column 2 (atom-type) = 2: must lie in 1..1"},
       {"g.data", header + "1 1 0.002 2500 0 0 0\n2 1 0.002 2500 0 0.x 1\n",
