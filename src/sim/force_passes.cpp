@@ -252,6 +252,18 @@ bool cpu_has_avx2() {
 
 std::atomic<PairKernel> g_pair_kernel{PairKernel::kAuto};
 
+// How the pass of a law the batched kernel serves computes its contacts, by the process-wide
+// choice and the CPU.
+enum class BatchForm { kScalar, kGeneric, kAvx2 };
+BatchForm batch_form() {
+  const PairKernel choice = g_pair_kernel.load(std::memory_order_relaxed);
+  if (choice == PairKernel::kScalar) return BatchForm::kScalar;
+#if defined(REGOLITH_BATCH_AVX2)
+  if (choice == PairKernel::kAuto && cpu_has_avx2()) return BatchForm::kAvx2;
+#endif
+  return BatchForm::kGeneric;
+}
+
 using RowsFn = PassStats (*)(Particles&, NeighbourList&, const PassContext&, const std::uint32_t*,
                              std::size_t);
 
@@ -260,14 +272,16 @@ using RowsFn = PassStats (*)(Particles&, NeighbourList&, const PassContext&, con
 template <class Law>
 RowsFn rows_fn(std::size_t n_materials) {
   if constexpr (kBatchable<Law>) {
-    const PairKernel choice = g_pair_kernel.load(std::memory_order_relaxed);
     const bool one = n_materials == 1;
-    if (choice != PairKernel::kScalar) {
+    switch (batch_form()) {
+      case BatchForm::kScalar:
+        break;
+      case BatchForm::kAvx2:
 #if defined(REGOLITH_BATCH_AVX2)
-      if (choice == PairKernel::kAuto && cpu_has_avx2())
         return one ? pair_rows_batched_avx2<Law, true> : pair_rows_batched_avx2<Law, false>;
 #endif
-      return one ? pair_rows_batched<Law, true> : pair_rows_batched<Law, false>;
+      case BatchForm::kGeneric:
+        return one ? pair_rows_batched<Law, true> : pair_rows_batched<Law, false>;
     }
   }
   return pair_rows<Law>;
@@ -743,11 +757,15 @@ void set_pair_kernel(PairKernel k) {
 std::string pair_kernel_name(const std::vector<PairParams>& table) {
   const bool batchable = batchable_pass(passes_for(table).pair,
                                         std::make_index_sequence<std::tuple_size_v<Compiled>>{});
-  const PairKernel choice = g_pair_kernel.load(std::memory_order_relaxed);
-  if (!batchable || choice == PairKernel::kScalar) return "scalar";
-#if defined(REGOLITH_BATCH_AVX2)
-  if (choice == PairKernel::kAuto && cpu_has_avx2()) return "batched, AVX2";
-#endif
+  if (!batchable) return "scalar";
+  switch (batch_form()) {
+    case BatchForm::kScalar:
+      return "scalar";
+    case BatchForm::kAvx2:
+      return "batched, AVX2";
+    case BatchForm::kGeneric:
+      break;
+  }
   return "batched";
 }
 
