@@ -1,7 +1,10 @@
 // Small builders shared by the physics tests: one material, a few grains, a few walls.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "granular/contact_law.hpp"
@@ -76,6 +79,16 @@ inline double expected_duration(double k, double mu, double eps) {
 inline double separation_speed(const Particles& p, int i, int j) {
   const Vec3 n = (p.position[j] - p.position[i]).normalized();
   return (p.velocity[j] - p.velocity[i]).dot(n);
+}
+
+// Two runs' grains, slot for slot, to the bit: positions, velocities, spins and forces.
+inline void expect_grains_bit_identical(const Particles& a, const Particles& b) {
+  ASSERT_EQ(a.size(), b.size());
+  const std::size_t bytes = a.size() * sizeof(Vec3);
+  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.spin.data(), b.spin.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(a.force.data(), b.force.data(), bytes), 0);
 }
 
 }  // namespace regolith::testing

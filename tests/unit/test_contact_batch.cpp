@@ -6,7 +6,6 @@
 // has it), without it, and through the scalar pass.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <random>
 
 #include "../support/harness.hpp"
@@ -63,14 +62,6 @@ Outcome run(PairKernel kernel, RollingModel rolling, int threads) {
   return o;
 }
 
-void expect_bit_identical(const Particles& a, const Particles& b) {
-  ASSERT_EQ(a.size(), b.size());
-  const std::size_t bytes = a.size() * sizeof(Vec3);
-  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.spin.data(), b.spin.data(), bytes), 0);
-}
-
 class ContactBatch : public ::testing::TestWithParam<RollingModel> {};
 
 TEST_P(ContactBatch, RunsAreTheScalarKernelsBitForBit) {
@@ -92,8 +83,8 @@ TEST_P(ContactBatch, RunsAreTheScalarKernelsBitForBit) {
   for (std::size_t i = 0; i < scalar.grains.size(); ++i)
     moved = std::max(moved, std::abs(scalar.grains.velocity[i].z()));
   EXPECT_GT(moved, 1e-3);
-  expect_bit_identical(scalar.grains, generic.grains);
-  expect_bit_identical(scalar.grains, automatic.grains);
+  testing::expect_grains_bit_identical(scalar.grains, generic.grains);
+  testing::expect_grains_bit_identical(scalar.grains, automatic.grains);
 }
 
 INSTANTIATE_TEST_SUITE_P(Rolling, ContactBatch,

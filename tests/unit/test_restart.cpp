@@ -115,15 +115,6 @@ std::unique_ptr<Simulation> make(int threads, bool body = false, bool intruder =
   return sim;
 }
 
-void expect_bit_identical(const Particles& a, const Particles& b) {
-  ASSERT_EQ(a.size(), b.size());
-  const std::size_t bytes = a.size() * sizeof(Vec3);
-  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.spin.data(), b.spin.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.force.data(), b.force.data(), bytes), 0);
-}
-
 class Restart : public ::testing::TestWithParam<int> {};
 
 TEST_P(Restart, BitIdenticalToUninterruptedRun) {
@@ -145,7 +136,7 @@ TEST_P(Restart, BitIdenticalToUninterruptedRun) {
   resumed->restore(read_checkpoint(path));
   EXPECT_EQ(resumed->step_index(), n);
   for (int s = 0; s < n; ++s) resumed->step();
-  expect_bit_identical(straight->grains, resumed->grains);
+  testing::expect_grains_bit_identical(straight->grains, resumed->grains);
   EXPECT_EQ(straight->time(), resumed->time());
   std::filesystem::remove(path);
 }
@@ -171,7 +162,7 @@ TEST_P(Restart, BitIdenticalWithMeshBodyAndJoint) {
   auto resumed = make(threads, true);
   resumed->restore(read_checkpoint(path));
   for (int s = 0; s < n; ++s) resumed->step();
-  expect_bit_identical(straight->grains, resumed->grains);
+  testing::expect_grains_bit_identical(straight->grains, resumed->grains);
   const BodyState a = straight->bodies()->state(0), b = resumed->bodies()->state(0);
   EXPECT_EQ(std::memcmp(a.com.data(), b.com.data(), sizeof(Vec3)), 0);
   EXPECT_EQ(std::memcmp(a.basis.data(), b.basis.data(), sizeof(Mat3)), 0);
@@ -206,7 +197,7 @@ TEST_P(Restart, BitIdenticalWithMeshBodyJointAndWallGroup) {
   auto resumed = make(threads, true, false, false, true);
   resumed->restore(read_checkpoint(path));
   for (int s = 0; s < n; ++s) resumed->step();
-  expect_bit_identical(straight->grains, resumed->grains);
+  testing::expect_grains_bit_identical(straight->grains, resumed->grains);
   const BodyState a = straight->bodies()->state(0), b = resumed->bodies()->state(0);
   EXPECT_EQ(std::memcmp(a.com.data(), b.com.data(), sizeof(Vec3)), 0);
   EXPECT_EQ(std::memcmp(a.basis.data(), b.basis.data(), sizeof(Mat3)), 0);
@@ -223,7 +214,7 @@ TEST_P(Restart, SameRunTwiceIsBitIdentical) {
     a->step();
     b->step();
   }
-  expect_bit_identical(a->grains, b->grains);
+  testing::expect_grains_bit_identical(a->grains, b->grains);
 }
 
 // A checkpoint between re-sorts holds the grains in the slot order of the last one (and the
@@ -249,7 +240,7 @@ TEST_P(Restart, BitIdenticalAcrossResorts) {
   for (int s = 0; s < n; ++s) resumed->step();
   ASSERT_GT(straight->resorts(), before + 2) << "and after it";
   EXPECT_EQ(straight->grains.id, resumed->grains.id);
-  expect_bit_identical(straight->grains, resumed->grains);
+  testing::expect_grains_bit_identical(straight->grains, resumed->grains);
   const BodyState a = straight->bodies()->state(0), b = resumed->bodies()->state(0);
   EXPECT_EQ(std::memcmp(a.com.data(), b.com.data(), sizeof(Vec3)), 0);
   EXPECT_EQ(std::memcmp(a.spin.data(), b.spin.data(), sizeof(Vec3)), 0);
@@ -272,7 +263,7 @@ TEST(Determinism, BitIdenticalForAnyThreadCount) {
   ASSERT_GT(runs[0]->neighbours().slab_count(), 3u) << "more slabs than colours";
   for (std::size_t k = 1; k < runs.size(); ++k) {
     SCOPED_TRACE(k + 1);
-    expect_bit_identical(runs[0]->grains, runs[k]->grains);
+    testing::expect_grains_bit_identical(runs[0]->grains, runs[k]->grains);
     const BodyState a = runs[0]->bodies()->state(0), b = runs[k]->bodies()->state(0);
     EXPECT_EQ(std::memcmp(a.com.data(), b.com.data(), sizeof(Vec3)), 0);
     EXPECT_EQ(std::memcmp(a.spin.data(), b.spin.data(), sizeof(Vec3)), 0);
@@ -304,7 +295,7 @@ TEST(Determinism, ThreadCountChangingBetweenStepsIsBitIdentical) {
   EXPECT_GE(on[2], (n - 1) / 4);
   EXPECT_GE(on[4], (n - 1) / 4);
   EXPECT_EQ(on[1] + on[2] + on[4], n);
-  expect_bit_identical(fixed->grains, changing->grains);
+  testing::expect_grains_bit_identical(fixed->grains, changing->grains);
   const BodyState a = fixed->bodies()->state(0), b = changing->bodies()->state(0);
   EXPECT_EQ(std::memcmp(a.com.data(), b.com.data(), sizeof(Vec3)), 0);
   EXPECT_EQ(std::memcmp(a.spin.data(), b.spin.data(), sizeof(Vec3)), 0);
@@ -325,7 +316,7 @@ TEST(Determinism, BitIdenticalForAnyThreadCountAcrossResorts) {
     SCOPED_TRACE(k);
     EXPECT_EQ(runs[0]->resorts(), runs[k]->resorts());
     EXPECT_EQ(runs[0]->grains.id, runs[k]->grains.id);
-    expect_bit_identical(runs[0]->grains, runs[k]->grains);
+    testing::expect_grains_bit_identical(runs[0]->grains, runs[k]->grains);
     const BodyState a = runs[0]->bodies()->state(0), b = runs[k]->bodies()->state(0);
     EXPECT_EQ(std::memcmp(a.com.data(), b.com.data(), sizeof(Vec3)), 0);
     EXPECT_EQ(std::memcmp(a.spin.data(), b.spin.data(), sizeof(Vec3)), 0);

@@ -382,12 +382,7 @@ std::unique_ptr<Simulation> make(int threads, std::int64_t resort_every = 0) {
 }
 
 void expect_bit_identical(const Simulation& a, const Simulation& b) {
-  ASSERT_EQ(a.grains.size(), b.grains.size());
-  const std::size_t bytes = a.grains.size() * sizeof(Vec3);
-  EXPECT_EQ(std::memcmp(a.grains.position.data(), b.grains.position.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.grains.velocity.data(), b.grains.velocity.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.grains.spin.data(), b.grains.spin.data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(a.grains.force.data(), b.grains.force.data(), bytes), 0);
+  testing::expect_grains_bit_identical(a.grains, b.grains);
   const BodyState x = a.bodies()->state(0), y = b.bodies()->state(0);
   EXPECT_EQ(std::memcmp(x.com.data(), y.com.data(), sizeof(Vec3)), 0);
   EXPECT_EQ(std::memcmp(x.spin.data(), y.spin.data(), sizeof(Vec3)), 0);
