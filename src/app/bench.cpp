@@ -203,8 +203,8 @@ int command_bench(const BenchOptions& o) {
   s.adapt_threads = o.adapt_threads;
   if (o.scalar_pairs) set_pair_kernel(PairKernel::kScalar);
   ProgressLine settle_line("settling bench bed", s.bed.settle_time_max, 2.0);
-  Setup setup =
-      build_setup(s, o.threads, [&](SettlePhase, double t, long long step, double ke, double thr) {
+  Setup setup = build_setup(
+      s, o.threads, [&](SettlePhase, double t, double, long long step, double ke, double thr) {
         char extra[96];
         std::snprintf(extra, sizeof extra, "KE/grain %.3g J (target %.3g)", ke, thr);
         settle_line.update(t, step, s.bed.count, extra);

@@ -47,12 +47,13 @@ int export_bed(const ExportOptions& o) {
     const int threads = o.threads > 0 ? o.threads : s.threads;
     BedProgress settle_line(s.bed);
     const Setup setup = build_setup(
-        s, threads, [&](SettlePhase phase, double t, long long step, double ke, double thr) {
+        s, threads,
+        [&](SettlePhase phase, double t, double bound, long long step, double ke, double thr) {
           if (const int signal = interrupt_signal()) {
             settle_line.finish();
             throw Interrupted{signal, {}};
           }
-          settle_line.update(phase, t, step, ke, thr);
+          settle_line.update(phase, t, bound, step, ke, thr);
         });
     settle_line.finish();
     grains = setup.sim->grains;

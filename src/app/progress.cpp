@@ -44,15 +44,14 @@ void ProgressLine::finish() {
 }
 
 BedProgress::BedProgress(const BedSpec& bed)
-    : line_("settling bed", bed.settle_time_max, 2.0),
-      relax_time_max_(bed.relax_time_bound()),
-      grains_(bed.count) {}
+    : line_("settling bed", bed.settle_time_max, 2.0), grains_(bed.count) {}
 
-void BedProgress::update(SettlePhase phase, double t, long long step, double ke_per_grain,
-                         double target) {
-  if (phase != phase_) {  // the settled bed's relaxation on the run's spring has begun
+void BedProgress::update(SettlePhase phase, double t, double bound, long long step,
+                         double ke_per_grain, double target) {
+  if (phase != phase_) {  // the settled bed's unloading or its relaxation has begun
     line_.finish();
-    line_ = ProgressLine("relaxing bed", relax_time_max_, 2.0);
+    line_ = ProgressLine(phase == SettlePhase::kUnloading ? "unloading bed" : "relaxing bed", bound,
+                         2.0);
     phase_ = phase;
   }
   std::ostringstream e;

@@ -28,18 +28,19 @@ class ProgressLine {
   bool printed_ = false;
 };
 
-// The progress of settling a bed and then relaxing it (build_setup's SettleProgress): one line
-// each, its percentage of that phase's time bound (grains.bed.settle.time_max, relax_time_max).
+// The progress of settling a bed, unloading and relaxing it (build_setup's SettleProgress): one
+// line each, its percentage of that phase's time bound (grains.bed.settle.time_max, the
+// unloading's duration, relax_time_max).
 class BedProgress {
  public:
   explicit BedProgress(const BedSpec& bed);
-  void update(SettlePhase phase, double t, long long step, double ke_per_grain, double target);
+  void update(SettlePhase phase, double t, double bound, long long step, double ke_per_grain,
+              double target);
   void finish() { line_.finish(); }
 
  private:
   ProgressLine line_;
   SettlePhase phase_ = SettlePhase::kSettling;
-  double relax_time_max_;
   std::size_t grains_;
 };
 

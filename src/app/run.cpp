@@ -341,12 +341,13 @@ int run_scenario(const RunOptions& o) {
             << " thread(s)\n";
   BedProgress settle_line(s.bed);
   Setup setup = build_setup(
-      s, threads, [&](SettlePhase phase, double t, long long step, double ke, double thr) {
+      s, threads,
+      [&](SettlePhase phase, double t, double bound, long long step, double ke, double thr) {
         if (const int signal = interrupt_signal()) {
           settle_line.finish();
           throw Interrupted{signal, {}};
         }
-        settle_line.update(phase, t, step, ke, thr);
+        settle_line.update(phase, t, bound, step, ke, thr);
       });
   settle_line.finish();
   Simulation& sim = *setup.sim;

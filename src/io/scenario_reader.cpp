@@ -1563,6 +1563,8 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
         bed.settle_stiffness_factor = st.number("stiffness_factor", 1.0);
         st.require(bed.settle_stiffness_factor > 0 && bed.settle_stiffness_factor <= 100,
                    "stiffness_factor", "must lie in (0, 100]");
+        bed.unload_time = st.number("unload_time", 0.0);
+        st.require(bed.unload_time >= 0, "unload_time", "must be >= 0 (s; 0 = automatic)");
         st.finish();
       }
       b.finish();

@@ -49,6 +49,9 @@ struct BedSpec {
   // Settling may use another spring (k_n * factor) with the step scaled by 1/sqrt(factor), so
   // the same steps resolve a contact: softer to settle fast, stiffer for grains that fall far.
   double settle_stiffness_factor = 1.0;
+  // s of unloading on the settling spring, from the settling gravity to the gravity at which its
+  // overlaps are the run's (g_run x factor), before the relaxation; 0 = automatic
+  double unload_time = 0;
   std::string save;  // path of the settled-bed checkpoint, reused if it matches
   std::uint64_t seed = 1;
 

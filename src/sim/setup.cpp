@@ -32,7 +32,7 @@ double density_of(const Scenario& s, const GrainSpec& g) {
 std::string bed_fingerprint(const Scenario& s, const DerivedTimestep& d) {
   std::ostringstream f;
   f.precision(17);
-  f << "bed v5 (relaxed on the run's spring and gravity) k_n=" << d.k_n << " dt=" << d.dt
+  f << "bed v6 (unloaded, relaxed on the run's spring and gravity) k_n=" << d.k_n << " dt=" << d.dt
     << " skin=" << d.skin << " resort_every=" << s.resort_every << "\n";
   // lattices that tile a periodic box (since v5's beds were saved)
   if (s.box.any() && s.bed.region.lattice != BedRegion::Lattice::kRandom)
@@ -74,12 +74,30 @@ double horizontal_area(const BedRegion& r) {
 // NAME.settling.h5, so that a settling cut short (Ctrl-C, a batch system's kill, a crash, the
 // end of a working session) goes on from there when the same scenario is run again. The file's
 // scenario text is the bed's fingerprint and then one line saying where the settling stood.
+// Where a bed's preparation stands: settling on the softer spring, unloading on it (gravity
+// ramped to the run's overlaps), relaxing on the run's spring.
+enum class SettlingStage { kSettling, kUnloading, kRelaxing };
+
+const char* stage_name(SettlingStage s) {
+  return s == SettlingStage::kSettling    ? "settling"
+         : s == SettlingStage::kUnloading ? "unloading"
+                                          : "relaxing";
+}
+
 struct SettlingMark {
-  bool relaxing = false;         // false: settling on the softer spring; true: relaxing
+  SettlingStage stage = SettlingStage::kSettling;
   double fall = 0;               // s, free-fall time through the placed column (settling's minimum)
-  double settled_time = 0;       // s, simulated settling time (once relaxing)
-  double relax_t0 = 0;           // s, the relaxation's start time
-  std::int64_t relax_step0 = 0;  // its first step
+  double settled_time = 0;       // s, simulated settling time (once unloading or relaxing)
+  double stage_t0 = 0;           // s, the start time of the unloading or the relaxation
+  std::int64_t stage_step0 = 0;  // its first step
+  // the unloading's ramp (unload_bed): the fraction of it done at the saved step (its gravity)
+  // and the fraction for the steps after it; the step at which its hold at the end ends (-1: not
+  // reached)
+  double unload_s = 0, unload_s_next = 0;
+  std::int64_t hold_end = -1;
+  // the relaxation's FIRE state (Fire) after the saved step
+  double fire_alpha = 0.1;
+  std::int64_t fire_positive = 0;
 };
 
 constexpr const char* kSettlingLine = "\n# settling in progress:";
@@ -117,12 +135,22 @@ class SettlingFile {
     }
     std::istringstream in(c.scenario_toml.substr(head.size()));
     std::string phase;
-    in >> phase >> mark.fall >> mark.settled_time >> mark.relax_t0 >> mark.relax_step0;
-    if (!in || (phase != "settling" && phase != "relaxing")) return false;
-    mark.relaxing = phase == "relaxing";
+    in >> phase >> mark.fall >> mark.settled_time >> mark.stage_t0 >> mark.stage_step0 >>
+        mark.unload_s >> mark.unload_s_next >> mark.hold_end >> mark.fire_alpha >>
+        mark.fire_positive;
+    if (!in) return false;
+    if (phase == "settling")
+      mark.stage = SettlingStage::kSettling;
+    else if (phase == "unloading")
+      mark.stage = SettlingStage::kUnloading;
+    else if (phase == "relaxing")
+      mark.stage = SettlingStage::kRelaxing;
+    else
+      return false;
     state = std::move(c);
+    const char* what[] = {"settling", "unloading", "relaxation"};
     std::fprintf(stderr, "regolith: resuming the bed's %s from %s at t = %g s (step %lld)\n",
-                 mark.relaxing ? "relaxation" : "settling", path_.string().c_str(), state.time,
+                 what[static_cast<int>(mark.stage)], path_.string().c_str(), state.time,
                  static_cast<long long>(state.step));
     return true;
   }
@@ -136,9 +164,10 @@ class SettlingFile {
       return;
     std::ostringstream m;
     m.precision(17);
-    m << fingerprint_ << kSettlingLine << ' ' << (mark.relaxing ? "relaxing" : "settling") << ' '
-      << mark.fall << ' ' << mark.settled_time << ' ' << mark.relax_t0 << ' ' << mark.relax_step0
-      << "\n";
+    m << fingerprint_ << kSettlingLine << ' ' << stage_name(mark.stage) << ' ' << mark.fall << ' '
+      << mark.settled_time << ' ' << mark.stage_t0 << ' ' << mark.stage_step0 << ' '
+      << mark.unload_s << ' ' << mark.unload_s_next << ' ' << mark.hold_end << ' '
+      << mark.fire_alpha << ' ' << mark.fire_positive << "\n";
     std::filesystem::create_directories(std::filesystem::absolute(path_).parent_path());
     write_checkpoint(path_, sim.checkpoint(m.str()));
     last_ = t;
@@ -170,45 +199,227 @@ void save_on_interrupt(SettlingFile& file, const Simulation& sim, const Settling
   }
 }
 
-// The fraction of the bed's weight by which the walls' force along gravity may differ from it
-// when relax_bed stops.
-constexpr double kRelaxForceTolerance = 0.02;
+// The walls, materials and pair overrides a settled bed is unloaded and relaxed among: the still
+// walls without friction. The run starts its grain-wall contacts afresh (build_setup drops the
+// wall lists), without their tangential springs: the walls carry the bed by their normal forces
+// alone at t = 0. So the walls are frictionless once the bed has settled (a side wall would
+// otherwise hold grains up, or down as the bed expands, by a friction the run does not have):
+// each wall gets a copy of its material, and each grain material with that copy the pair's
+// coefficients with no sliding, rolling or twisting friction.
+struct FrictionlessWalls {
+  std::vector<Material> materials;
+  std::vector<MaterialPairOverride> overrides;
+  std::vector<Wall> walls;
+};
 
-// Continues a bed settled on k_n x stiffness_factor on the run's own spring and step, among the
-// same still walls and under the run's gravity (in `settle_settings`), until it is back at rest:
-// its kinetic energy per grain below `ke_target` and the walls' force along gravity within
-// kRelaxForceTolerance of the grains' weight (sum m g; not tested when there are no walls), or
-// until `time_max` of simulated relaxation. On the softer spring the overlaps that carry the weight
-// are 1 / factor times the run's, so without this the run's first step would push the bed up with
-// ~1 / factor times its weight (the main job: 23x).
-// `mark` says whether `bed` is a settled bed (not relaxing yet) or a relaxation resumed from its
-// settling file.
-BedRelaxation relax_bed(CheckpointState& bed, const std::vector<Wall>& still, const Scenario& s,
-                        const DerivedTimestep& d, const SimulationSettings& settle_settings,
-                        double settling_gravity, double ke_target, double time_max,
-                        const SettleProgress& progress, SettlingFile& file, SettlingMark mark) {
-  SimulationSettings st = settle_settings;
-  st.dt = d.dt;
-  // The run starts its grain-wall contacts afresh (build_setup drops the wall lists), without
-  // their tangential springs: the walls carry the bed by their normal forces alone at t = 0. So
-  // the walls are frictionless while the bed relaxes (a side wall would otherwise hold grains
-  // up, or down as the bed expands, by a friction the run does not have): each wall gets a copy
-  // of its material, and each grain material with that copy the pair's coefficients with no
-  // sliding, rolling or twisting friction.
+FrictionlessWalls frictionless_walls(const Scenario& s, const std::vector<Wall>& still) {
+  FrictionlessWalls f;
   const std::size_t n_mat = s.materials.size();
-  std::vector<Material> materials = s.materials;
-  materials.insert(materials.end(), s.materials.begin(), s.materials.end());
-  std::vector<MaterialPairOverride> overrides = s.pair_overrides;
-  std::vector<Wall> walls = still;
-  for (Wall& w : walls) w.material = static_cast<std::uint16_t>(n_mat + w.material);
+  f.materials = s.materials;
+  f.materials.insert(f.materials.end(), s.materials.begin(), s.materials.end());
+  f.overrides = s.pair_overrides;
+  f.walls = still;
+  for (Wall& w : f.walls) w.material = static_cast<std::uint16_t>(n_mat + w.material);
   for (std::size_t a = 0; a < n_mat; ++a)
     for (std::size_t b = 0; b < n_mat; ++b) {
       MaterialPairOverride o = pair_material(s.materials, a, b, s.pair_overrides);
       o.b = static_cast<std::uint16_t>(n_mat + b);
       o.mixed.friction_static = o.mixed.friction_rolling = o.mixed.friction_twisting = 0;
-      overrides.push_back(o);
+      f.overrides.push_back(o);
     }
-  Simulation relax(bed.particles, walls, materials, contact_for(s, d), overrides, st);
+  return f;
+}
+
+// FIRE, the fast inertial relaxation engine (Bitzek, Koskinen, Gaehler, Moseler and Gumbsch
+// 2006, Phys. Rev. Lett. 97, 170201), at the run's fixed step: after every step the velocities
+// are turned towards the forces, v <- (1 - alpha) v + alpha |v| F^ (|v| and F^ over all grains,
+// the spins likewise towards the torques), while the power P = sum F . v + T . w is positive;
+// after N_min such steps in a row alpha shrinks by f_alpha; when P turns negative every velocity
+// and spin is set to zero and alpha starts again. The paper's N_min = 5, alpha_start = 0.1,
+// f_alpha = 0.99 (its step adaptation is left out: the step resolves the contacts). It replaces
+// quick-min on each grain (v = (v . F^) F^ if v . F > 0, else 0: Sheppard, Terrell and Henkelman
+// 2008, J. Chem. Phys. 128, 134106, Sec. II.B), which stops a grain whenever its own force turns
+// against it and so stalls a bed's collective motion; here the test is one for the whole bed.
+struct Fire {
+  static constexpr int kNMin = 5;
+  static constexpr double kAlphaStart = 0.1, kFAlpha = 0.99;
+  double alpha = kAlphaStart;
+  std::int64_t positive = 0;  // steps with P > 0 in a row
+
+  void apply(Particles& p) {
+    double power = 0, vv = 0, ff = 0, ww = 0, tt = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.inv_mass[i] == 0) continue;  // fixed
+      power += p.force[i].dot(p.velocity[i]) + p.torque[i].dot(p.spin[i]);
+      vv += p.velocity[i].squaredNorm();
+      ff += p.force[i].squaredNorm();
+      ww += p.spin[i].squaredNorm();
+      tt += p.torque[i].squaredNorm();
+    }
+    if (!(power > 0)) {
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        p.velocity[i].setZero();
+        p.spin[i].setZero();
+      }
+      alpha = kAlphaStart;
+      positive = 0;
+      return;
+    }
+    const double cv = ff > 0 ? alpha * std::sqrt(vv / ff) : 0;
+    const double cw = tt > 0 ? alpha * std::sqrt(ww / tt) : 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.inv_mass[i] == 0) continue;
+      p.velocity[i] = (1 - alpha) * p.velocity[i] + cv * p.force[i];
+      p.spin[i] = (1 - alpha) * p.spin[i] + cw * p.torque[i];
+    }
+    if (++positive > kNMin) alpha *= kFAlpha;
+  }
+};
+
+// A settled bed's unloading (unload_bed): gravity from g0 to g1 along a ramp s = 0 -> 1, the
+// magnitude geometric in s (each step of s divides it by the same factor, so the overlaps,
+// proportional to it, shrink at a constant relative rate) and the direction along the
+// normalised chord.
+struct Unloading {
+  Vec3 g0 = Vec3::Zero(), g1 = Vec3::Zero();
+  double duration = 0;  // s of the ramp while the bed keeps up with it
+  double hold = 0;      // s at g1 after it
+  double damping = 0;   // 1/s, the rate at which every grain's velocity and spin decay
+  double time_max = 0;  // s, the bound on the whole unloading
+  Vec3 at(double s) const {
+    const double m0 = g0.norm(), m1 = g1.norm();
+    const Vec3 u = (1 - s) * (g0 / m0) + s * (g1 / m1);
+    const double un = u.norm();
+    return (un > 0 ? Vec3(u / un) : Vec3(g1 / m1)) * (m0 * std::pow(m1 / m0, s));
+  }
+};
+
+// How far the walls' force along gravity may exceed the weight under the unloading's gravity
+// before its ramp waits for the bed (unload_bed).
+constexpr double kUnloadLag = 0.1;
+
+// Unloads a bed settled on k_n x stiffness_factor under the settling gravity g0 before its
+// relaxation on the run's spring: on the same soft spring and step, among the frictionless still
+// walls, gravity goes from g0 to g1 = the run's gravity x stiffness_factor (u.g1), so that the
+// bed follows it from rest to rest. A linear contact's forces, the friction limits included,
+// are proportional to k_n at fixed overlaps and spring stretches, so a bed at rest on k_n x
+// factor under g1 is at rest on k_n under g1 / factor = the run's gravity: the relaxation that
+// follows starts from the run's own overlaps. Without this, a bed settled at 0.1 m/s^2 on
+// 0.04 k_n for a run at 2e-5 m/s^2 starts its relaxation with overlaps that carry 200 times its
+// run weight (5,000 / 25), and quick-min on the run's spring had not brought the full-scale
+// TAGSAM bed to rest in 6 s of simulated time (600,000 steps; its floor still pushing 4.24 N
+// against its 0.022 N run weight).
+// The ramp runs in u.duration, but waits (at every check, every 1 ms) while the walls push more
+// than (1 + kUnloadLag) times the bed's weight under the present gravity: the bed has not
+// expanded to it yet. Then it holds g1 for u.hold. Every
+// grain's velocity and spin decay at u.damping meanwhile (a drag), which takes out the motion the
+// unloading gives the bed; the drag also carries a little of the weight of grains still sinking,
+// which is why a deficit of the walls' force does not make the ramp wait. Gravity changes only
+// at the checks; the mark keeps the ramp's state there, so that a resumed unloading is the
+// uninterrupted one bit for bit.
+// Returns the unloading's steps (since its start, also when resumed).
+std::int64_t unload_bed(CheckpointState& bed, const FrictionlessWalls& fw,
+                        const ContactSettings& soft, SimulationSettings st, const Unloading& u,
+                        double ke_target, const SettleProgress& progress, SettlingFile& file,
+                        SettlingMark& mark) {
+  const bool fresh = mark.stage == SettlingStage::kSettling;
+  if (fresh) {
+    mark.stage = SettlingStage::kUnloading;
+    mark.settled_time = bed.time;
+    mark.stage_t0 = bed.time;
+    mark.stage_step0 = bed.step;
+    mark.unload_s = mark.unload_s_next = 0;
+    mark.hold_end = -1;
+  }
+  const std::int64_t step0 = mark.stage_step0;
+  st.gravity = u.at(mark.unload_s);  // the gravity of the forces restore() computes
+  Simulation sim(bed.particles, fw.walls, fw.materials, soft, fw.overrides, st);
+  sim.restore(bed);
+  if (fresh) file.save(sim, mark, true);  // the settled bed, for a resumption
+  double s_now = mark.unload_s_next;
+  std::int64_t hold_end = mark.hold_end;
+  const std::int64_t check_every = std::max<std::int64_t>(1, std::llround(1e-3 / st.dt));
+  const double ds = u.duration > 0 ? check_every * st.dt / u.duration : 1.0;
+  const std::int64_t max_steps = std::llround(u.time_max / st.dt);
+  const double decay = std::exp(-u.damping * st.dt);
+  const std::size_t n = sim.grains.size();
+  double mass = 0;
+  for (double m : sim.grains.mass) mass += m;
+  while (!(hold_end >= 0 && sim.step_index() >= hold_end) && sim.step_index() - step0 < max_steps) {
+    sim.set_gravity(u.at(s_now));
+    try {
+      sim.step();
+    } catch (const InstabilityError& e) {
+      throw InstabilityError(std::string("while unloading the settled bed: ") + e.what());
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      sim.grains.velocity[i] *= decay;
+      sim.grains.spin[i] *= decay;
+    }
+    if ((sim.step_index() - step0) % check_every == 0) {
+      const Vec3 g = sim.settings().gravity;
+      const Vec3 down = g / g.norm();
+      double walls = 0;
+      for (const Vec3& f : sim.diagnostics().wall_force) walls += f.dot(down);
+      const bool lagging = walls > (1 + kUnloadLag) * mass * g.norm();
+      double s_next = s_now;
+      if (!lagging && s_now < 1) s_next = std::min(1.0, s_now + ds);
+      if (s_next >= 1 && hold_end < 0)
+        hold_end = sim.step_index() + std::max<std::int64_t>(1, std::llround(u.hold / st.dt));
+      mark.unload_s = s_now;
+      mark.unload_s_next = s_next;
+      mark.hold_end = hold_end;
+      save_on_interrupt(file, sim, mark, [&] {
+        // the ramp's progress, then the hold's
+        const double held = hold_end >= 0 ? u.hold - (hold_end - sim.step_index()) * st.dt : 0.0;
+        if (progress)
+          progress(SettlePhase::kUnloading, s_now * u.duration + std::max(held, 0.0),
+                   u.duration + u.hold, sim.step_index(), sim.kinetic_energy() / n, ke_target);
+      });
+      file.save(sim, mark, false);
+      s_now = s_next;
+    }
+  }
+  if (!(hold_end >= 0 && sim.step_index() >= hold_end))
+    std::fprintf(stderr,
+                 "warning: the bed's unloading reached grains.bed.settle.relax_time_max = %g s "
+                 "at %.0f%% of its gravity ramp (the walls pushing more than %g times the weight "
+                 "under the ramp's gravity): the relaxation starts from there\n",
+                 u.time_max, 100 * s_now, 1 + kUnloadLag);
+  bed = sim.checkpoint(bed.scenario_toml);
+  return sim.step_index() - step0;
+}
+
+// Stress-wave transits across the bed per e-fold of the unloading's gravity ramp (build_setup).
+constexpr double kUnloadTransits = 4.0;
+// The hold at the end of the unloading, in stress-wave transits.
+constexpr double kUnloadHold = 5.0;
+
+// The fraction of the bed's weight by which the walls' force along gravity may exceed it when
+// relax_bed stops.
+constexpr double kRelaxForceTolerance = 0.02;
+
+// Continues a settled (and unloaded) bed on the run's own spring and step, among the
+// frictionless still walls and under the run's gravity (in `settle_settings`), with FIRE after
+// every step, until it is at rest: its kinetic energy per grain below `ke_target` and the walls'
+// force along gravity no more than kRelaxForceTolerance above the grains' weight (sum m g; not
+// tested when there are no walls), or until `time_max` of simulated relaxation. An excess is
+// overlaps that would push the bed up at t = 0; a deficit is grains not resting on the bed yet,
+// which under the kinetic-energy target have fallen less than ~1e-4 of a radius (KE < 1e-4 m g r
+// by default): at 2e-5 m/s^2 the run's overlaps are ~1e-11 m, and a 20,000-grain bed unloaded to
+// them had its walls carrying 54% of its weight at rest to 1e-18 J per grain, the rest of it
+// closing gaps of ~1e-7 m (measured), which would take the relaxation seconds. After the
+// unloading the overlaps are the run's already and this takes few steps; it also catches what
+// the unloading left (a bed settled on a stiffer spring sinks into the run's overlaps here).
+// `mark` says whether `bed` is a settled bed (not relaxing yet) or a relaxation resumed from its
+// settling file.
+BedRelaxation relax_bed(CheckpointState& bed, const FrictionlessWalls& fw, const DerivedTimestep& d,
+                        const ContactSettings& contact, const SimulationSettings& settle_settings,
+                        double settling_gravity, double ke_target, double time_max,
+                        const SettleProgress& progress, SettlingFile& file, SettlingMark mark) {
+  SimulationSettings st = settle_settings;
+  st.dt = d.dt;
+  Simulation relax(bed.particles, fw.walls, fw.materials, contact, fw.overrides, st);
   relax.restore(bed);
   BedRelaxation r;
   r.ke_target = ke_target;
@@ -220,15 +431,19 @@ BedRelaxation relax_bed(CheckpointState& bed, const std::vector<Wall>& still, co
   // without gravity the walls must carry nothing: to 2% of the weight under the settling gravity
   const double tolerance = kRelaxForceTolerance * mass * (g > 0 ? g : settling_gravity);
   const std::int64_t check_every = std::max<std::int64_t>(1, std::llround(1e-4 / st.dt));
-  if (!mark.relaxing) {
-    mark.relaxing = true;
-    mark.settled_time = bed.time;
-    mark.relax_t0 = relax.time();
-    mark.relax_step0 = relax.step_index();
+  if (mark.stage != SettlingStage::kRelaxing) {
+    if (mark.stage == SettlingStage::kSettling) mark.settled_time = bed.time;
+    mark.stage = SettlingStage::kRelaxing;
+    mark.stage_t0 = relax.time();
+    mark.stage_step0 = relax.step_index();
   }
-  const double t0 = mark.relax_t0;
-  const std::int64_t step0 = mark.relax_step0;
+  const double t0 = mark.stage_t0;
+  const std::int64_t step0 = mark.stage_step0;
   const std::size_t n = relax.grains.size();
+  Fire fire;
+  fire.alpha = mark.fire_alpha;  // (the defaults for a relaxation that starts now)
+  fire.positive = mark.fire_positive;
+  if (relax.step_index() == step0) file.save(relax, mark, true);
   // fixed grains feel no walls and hold up the grains on them: the walls carry less than the
   // weight, by an amount not known, so only the energy is tested then
   bool any_fixed = false;
@@ -238,11 +453,12 @@ BedRelaxation relax_bed(CheckpointState& bed, const std::vector<Wall>& still, co
     r.wall_force = 0;
     for (const Vec3& f : relax.diagnostics().wall_force) r.wall_force += f.dot(down);
     const bool at_rest = r.ke_per_grain < ke_target;
-    const bool carried =
-        walls.empty() || any_fixed || std::abs(r.wall_force - r.weight) <= tolerance;
+    const bool carried = fw.walls.empty() || any_fixed || r.wall_force - r.weight <= tolerance;
     return at_rest && carried;
   };
-  r.at_rest = measure();
+  // (measured after steps only: the state restore() leaves has no wall forces yet)
+  r.at_rest = false;
+  bool first = true;
   while (!r.at_rest && relax.time() - t0 < time_max) {
     try {
       relax.step();
@@ -250,29 +466,21 @@ BedRelaxation relax_bed(CheckpointState& bed, const std::vector<Wall>& still, co
       throw InstabilityError(std::string("while relaxing the settled bed on the run's spring: ") +
                              e.what());
     }
-    // Quick-min: each grain keeps only the part of its velocity along its force (gravity
-    // included), and none if it moves against it; likewise its spin along its torque. So the
-    // energy the stiffer spring releases is taken out as it turns into motion instead of
-    // bouncing the bed (Sheppard, Terrell and Henkelman 2008, J. Chem. Phys. 128, 134106, Sec.
-    // II.B "quick-min": v = (v . F^) F^ if v . F > 0, else 0). The projection matters in low
-    // gravity: a grain thrown sideways off the bed would otherwise keep flying (v . F = 0).
-    Particles& p = relax.grains;
-    auto project = [](Vec3& v, const Vec3& f) {
-      const double vf = v.dot(f), ff = f.squaredNorm();
-      v = vf > 0 && ff > 0 ? Vec3(f * (vf / ff)) : Vec3::Zero();
-    };
-    for (std::size_t i = 0; i < n; ++i) {
-      project(p.velocity[i], p.force[i]);
-      project(p.spin[i], p.torque[i]);
+    if (first) {  // (of the resumed state, when resumed)
+      for (const Vec3& f : relax.diagnostics().wall_force) r.wall_force_start += f.dot(down);
+      first = false;
     }
+    fire.apply(relax.grains);
     if ((relax.step_index() - step0) % check_every == 0) {
       r.at_rest = measure();
       if (r.at_rest) break;  // before the progress call, as in the settling loop
+      mark.fire_alpha = fire.alpha;
+      mark.fire_positive = fire.positive;
       save_on_interrupt(file, relax, mark, [&] {
         // the relaxation's own time, from 0 (also when it resumes from a settling file)
         if (progress)
-          progress(SettlePhase::kRelaxing, relax.time() - t0, relax.step_index(), r.ke_per_grain,
-                   ke_target);
+          progress(SettlePhase::kRelaxing, relax.time() - t0, time_max, relax.step_index(),
+                   r.ke_per_grain, ke_target);
       });
       file.save(relax, mark, false);
     }
@@ -668,7 +876,7 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
       const double g = std::max(st.gravity.norm(), 1e-12);
       const double threshold =
           s.bed.settle_ke_per_grain > 0 ? s.bed.settle_ke_per_grain : 1e-4 * mean_mass * g * mean_r;
-      if (!mark.relaxing) {
+      if (mark.stage == SettlingStage::kSettling) {
         Simulation settle(bed, still, s.materials, soft, s.pair_overrides, st);
         if (resume)
           settle.restore(resumed);
@@ -693,7 +901,8 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
               break;
             save_on_interrupt(file, settle, mark, [&] {
               if (progress)
-                progress(SettlePhase::kSettling, settle.time(), settle.step_index(), ke, threshold);
+                progress(SettlePhase::kSettling, settle.time(), s.bed.settle_time_max,
+                         settle.step_index(), ke, threshold);
             });
             file.save(settle, mark, false);
           }
@@ -709,17 +918,51 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
         start = std::move(resumed);
         start.scenario_toml = fingerprint;
       }
-      // Relaxed under the run's gravity: a bed settled at 1 g for a run at 2e-5 m/s^2 (thesis
-      // Sec. 3.5.1) would otherwise start with overlaps that carry its 1 g weight, and throw its
-      // top grains up as they unload. The target energy then scales with the run's gravity (the
-      // settling one for a run without gravity).
+      const FrictionlessWalls fw = frictionless_walls(s, still);
       SimulationSettings run_gravity = st;
       run_gravity.gravity = s.gravity;
       const double g_run = s.gravity.norm();
+      // The target energy scales with the run's gravity (the settling one for a run without
+      // gravity).
       const double relax_threshold = s.bed.settle_ke_per_grain > 0 || g_run == 0
                                          ? threshold
                                          : 1e-4 * mean_mass * g_run * mean_r;
-      out.relaxation = relax_bed(start, still, s, d, run_gravity, g, relax_threshold,
+      // Unloaded on the settling spring (unload_bed) when its overlaps are not the run's: to the
+      // gravity g_run x factor at which they are (a run without gravity: to 1e-4 of the settling
+      // one, the relaxation then without any).
+      Unloading u;
+      u.g0 = st.gravity;
+      u.g1 = g_run > 0 ? Vec3(s.gravity * s.bed.settle_stiffness_factor) : Vec3(1e-4 * st.gravity);
+      const double m0 = u.g0.norm(), m1 = u.g1.norm();
+      // (a bed whose overlaps are smaller than the run's, settled on a stiffer spring or in a
+      // lower gravity, sinks into them as it relaxes: not unloaded)
+      const bool unload = m0 > 0 && m1 < m0 / 1.05;
+      if (unload && mark.stage != SettlingStage::kRelaxing) {
+        // A stress wave crosses the bed in about t_w = (H / d) sqrt(m / k): H / d grain layers
+        // (H the bed height from its volume, d the mean diameter), each passed in about
+        // sqrt(m / k), a mean grain on the soft spring (a chain's sound speed d sqrt(k / m),
+        // e.g. Kittel, Introduction to Solid State Physics, Ch. 4). The ramp gives each e-fold
+        // of gravity kUnloadTransits such times (it waits where the bed is slower), the drag's
+        // rate is 1 / t_w (near critical for the bed's slowest mode, measured ~3x slower than
+        // the chain's pi / (2 t_w) on a 20,000-grain bed), and the hold is kUnloadHold t_w.
+        const double k_soft = soft.k_n;
+        const double layers = d.bed_height > 0 ? d.bed_height / (2 * mean_r) : 1.0;
+        const double t_w = layers * std::sqrt(mean_mass / k_soft);
+        u.duration =
+            s.bed.unload_time > 0 ? s.bed.unload_time : kUnloadTransits * std::log(m0 / m1) * t_w;
+        u.damping = 1 / t_w;
+        u.hold = kUnloadHold * t_w;
+        u.time_max = s.bed.relax_time_bound();
+        const std::int64_t steps =
+            unload_bed(start, fw, soft, st, u, relax_threshold, progress, file, mark);
+        out.unload_time = static_cast<double>(steps) * st.dt;
+        std::fprintf(stderr,
+                     "regolith: bed unloaded on the settling spring (k_n = %g N/m, dt = %g s) from "
+                     "%g to %g m/s^2 in %lld steps (%g s; ramp %g s, hold %g s, drag %g 1/s)\n",
+                     k_soft, st.dt, m0, m1, static_cast<long long>(steps), out.unload_time,
+                     u.duration, u.hold, u.damping);
+      }
+      out.relaxation = relax_bed(start, fw, d, contact_for(s, d), run_gravity, g, relax_threshold,
                                  s.bed.relax_time_bound(), progress, file, mark);
       const BedRelaxation& r = out.relaxation;
       std::fprintf(stderr,

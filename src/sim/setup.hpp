@@ -12,22 +12,24 @@
 
 namespace regolith {
 
-// Called now and then while a bed settles, then while it relaxes on the run's spring: the phase,
-// the simulated time of that phase (s, from 0 at its start), the step, the kinetic energy per
-// grain (J) and the threshold it must fall below (J).
-enum class SettlePhase { kSettling, kRelaxing };
-using SettleProgress = std::function<void(SettlePhase phase, double time, long long step,
-                                          double ke_per_grain, double threshold)>;
+// Called now and then while a bed settles, unloads and relaxes (build_setup): the phase, the
+// simulated time of that phase (s, from 0 at its start) and its bound (s: the phase ends there at
+// the latest; the unloading always runs to it), the step, the kinetic energy per grain (J) and
+// the threshold it must fall below (J; the unloading shows the relaxation's).
+enum class SettlePhase { kSettling, kUnloading, kRelaxing };
+using SettleProgress = std::function<void(SettlePhase phase, double time, double bound,
+                                          long long step, double ke_per_grain, double threshold)>;
 
 // How a freshly settled bed came back to rest on the run's spring (build_setup, after settling).
 struct BedRelaxation {
-  std::int64_t steps = 0;   // steps on the run's k_n and dt
-  double time = 0;          // s, simulated
-  double ke_per_grain = 0;  // J, at the end
-  double ke_target = 0;     // J, grains.bed.settle.ke_per_grain or its default
-  double wall_force = 0;    // N, the still walls' force along gravity at the end
-  double weight = 0;        // N, sum of m g over the grains settled
-  bool at_rest = false;     // both within their targets
+  std::int64_t steps = 0;       // steps on the run's k_n and dt
+  double time = 0;              // s, simulated
+  double ke_per_grain = 0;      // J, at the end
+  double ke_target = 0;         // J, grains.bed.settle.ke_per_grain or its default
+  double wall_force = 0;        // N, the still walls' force along gravity at the end
+  double wall_force_start = 0;  // N, the same at its start (after the unloading, if any)
+  double weight = 0;            // N, sum of m g over the grains settled
+  bool at_rest = false;         // both within their targets
 };
 
 struct Setup {
@@ -40,6 +42,7 @@ struct Setup {
   std::size_t file_grains = 0;  // of them from grains.file
   bool bed_from_cache = false;
   BedRelaxation relaxation;  // of a bed settled now (all zero for one loaded from its cache)
+  double unload_time = 0;    // s of its unloading on the settling spring (0: none)
 };
 
 // Grains with radii and masses only (for validate and for deriving dt before placing a bed).

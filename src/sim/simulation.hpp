@@ -127,6 +127,9 @@ class Simulation {
   double time() const { return time_; }
   std::int64_t step_index() const { return step_index_; }
   const SimulationSettings& settings() const { return settings_; }
+  // From the next step on (the bed's unloading ramps it); the forces of the last pass keep the
+  // gravity they had.
+  void set_gravity(const Vec3& g) { settings_.gravity = g; }
   const StepDiagnostics& diagnostics() const { return diag_; }
   Profile& profile() { return profile_; }
   // The threads each step ran on (sim/thread_governor.hpp), and another schedule for it (its

@@ -2,7 +2,7 @@
 // the command is interrupted, and the same scenario run again goes on from there
 // (docs/scenarios.md "Settling the bed and the saved-bed cache"): the bed it ends with is the one
 // an uninterrupted settling gives, bit for bit, whether it was cut short while settling on the
-// softer spring or while relaxing on the run's, by a signal or by a crash.
+// softer spring, while unloading on it or while relaxing on the run's, by a signal or by a crash.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -24,11 +24,14 @@ namespace {
 namespace fs = std::filesystem;
 
 // the small glass bed of tests/unit/test_bed_relaxation.cpp, saved to `save`, its settling saved
-// every `checkpoint_wall_interval` s of wall time
-std::string bed_scenario(const fs::path& save, double checkpoint_wall_interval) {
+// every `checkpoint_wall_interval` s of wall time, with `settle` added to its settle table
+std::string bed_scenario(const fs::path& save, double checkpoint_wall_interval,
+                         const std::string& settle) {
   std::string text = testing::kSmallGlassBed;
   const std::string seed = "seed = 3\n";
   text.replace(text.find(seed), seed.size(), seed + "save = \"" + save.string() + "\"\n");
+  const std::string f = "settle = { ";
+  text.replace(text.find(f), f.size(), f + settle);
   return text + "[output]\ncheckpoint_wall_interval = " + std::to_string(checkpoint_wall_interval) +
          "\n";
 }
@@ -45,8 +48,8 @@ class SettlingResume : public ::testing::Test {
   // The bed's grains settled into dir/NAME/bed.h5 (resuming a settling file there, if any).
   Particles settled(const std::string& name, double interval, const SettleProgress& progress) {
     const fs::path save = dir_ / name / "bed.h5";
-    Scenario s =
-        load_scenario(testing::ScenarioFile("settling_" + name, bed_scenario(save, interval)), {});
+    Scenario s = load_scenario(
+        testing::ScenarioFile("settling_" + name, bed_scenario(save, interval, settle_)), {});
     return build_setup(s, 1, progress).sim->grains;
   }
   // The same, and what it printed on stderr (the "resuming ..." line).
@@ -57,6 +60,7 @@ class SettlingResume : public ::testing::Test {
     return p;
   }
   fs::path dir_;
+  std::string settle_;  // keys added to the bed's settle table
 };
 
 // every grain's position and velocity the same to the last bit
@@ -71,10 +75,10 @@ void expect_same_bed(const Particles& a, const Particles& b) {
 
 // A progress callback that throws `E` at its `n`th call in the given phase.
 template <typename E>
-SettleProgress stop_at(int n, bool relaxing, E e) {
+SettleProgress stop_at(int n, SettlePhase in, E e) {
   auto calls = std::make_shared<int>(0);
-  return [=](SettlePhase phase, double, long long, double, double) {
-    if ((phase == SettlePhase::kRelaxing) == relaxing && ++*calls == n) throw e;
+  return [=](SettlePhase phase, double, double, long long, double, double) {
+    if (phase == in && ++*calls == n) throw e;
   };
 }
 
@@ -83,7 +87,8 @@ TEST_F(SettlingResume, InterruptedWhileSettlingTheSameCommandEndsWithTheSameBed)
   const fs::path save = dir_ / "cut" / "bed.h5";
   const fs::path settling = dir_ / "cut" / "bed.settling.h5";
   try {
-    settled("cut", 300, stop_at(60, false, Interrupted{2, {}}));  // at t = 0.06 s of settling
+    settled("cut", 300,
+            stop_at(60, SettlePhase::kSettling, Interrupted{2, {}}));  // at t = 0.06 s of settling
     FAIL() << "the settling was not interrupted";
   } catch (const Interrupted& i) {
     EXPECT_EQ(i.saved, settling.string());
@@ -100,11 +105,14 @@ TEST_F(SettlingResume, InterruptedWhileSettlingTheSameCommandEndsWithTheSameBed)
   EXPECT_FALSE(fs::exists(settling)) << "the settling file outlives the saved bed";
 }
 
+// With a kinetic-energy target 1e-14 J the relaxation takes several checks (at the default
+// target, 1e-11 J, the unloaded bed is at rest at the first).
 TEST_F(SettlingResume, InterruptedWhileRelaxingTheSameCommandEndsWithTheSameBed) {
+  settle_ = "ke_per_grain = 1e-14, ";
   const Particles reference = settled("reference", 300, {});
   const fs::path settling = dir_ / "cut" / "bed.settling.h5";
   try {
-    settled("cut", 300, stop_at(2, true, Interrupted{15, {}}));
+    settled("cut", 300, stop_at(2, SettlePhase::kRelaxing, Interrupted{15, {}}));
     FAIL() << "the relaxation was not interrupted";
   } catch (const Interrupted& i) {
     EXPECT_EQ(i.saved, settling.string());
@@ -118,13 +126,33 @@ TEST_F(SettlingResume, InterruptedWhileRelaxingTheSameCommandEndsWithTheSameBed)
   EXPECT_FALSE(fs::exists(settling));
 }
 
+// The unloading (gravity ramped on the soft spring) resumes at its step, with that step's gravity.
+TEST_F(SettlingResume, InterruptedWhileUnloadingTheSameCommandEndsWithTheSameBed) {
+  const Particles reference = settled("reference", 300, {});
+  const fs::path settling = dir_ / "cut" / "bed.settling.h5";
+  try {
+    settled("cut", 300, stop_at(2, SettlePhase::kUnloading, Interrupted{15, {}}));
+    FAIL() << "the unloading was not interrupted";
+  } catch (const Interrupted& i) {
+    EXPECT_EQ(i.saved, settling.string());
+  }
+  ASSERT_TRUE(fs::exists(settling));
+  std::string err;
+  const Particles resumed = settled_saying("cut", err);
+  EXPECT_NE(err.find("resuming the bed's unloading from " + settling.string()), std::string::npos)
+      << err;
+  expect_same_bed(resumed, reference);
+  EXPECT_FALSE(fs::exists(settling));
+}
+
 // A crash leaves no chance to save: what the last save on the wall clock holds is resumed
 // (checkpoint_wall_interval = 0.001 s: a save at almost every check).
 TEST_F(SettlingResume, CrashedWhileSettlingTheLastTimedSaveIsResumed) {
   const Particles reference = settled("reference", 300, {});
   const fs::path settling = dir_ / "crash" / "bed.settling.h5";
-  EXPECT_THROW(settled("crash", 0.001, stop_at(80, false, std::runtime_error("crash"))),
-               std::runtime_error);
+  EXPECT_THROW(
+      settled("crash", 0.001, stop_at(80, SettlePhase::kSettling, std::runtime_error("crash"))),
+      std::runtime_error);
   ASSERT_TRUE(fs::exists(settling));
   const double t = read_checkpoint(settling).time;
   EXPECT_GT(t, 0.0);
@@ -140,7 +168,7 @@ TEST_F(SettlingResume, SettlingFileOfAnotherBedIsNotResumed) {
   const fs::path save = dir_ / "other" / "bed.h5";
   const fs::path settling = dir_ / "other" / "bed.settling.h5";
   try {
-    settled("other", 300, stop_at(40, false, Interrupted{2, {}}));
+    settled("other", 300, stop_at(40, SettlePhase::kSettling, Interrupted{2, {}}));
   } catch (const Interrupted&) {
   }
   ASSERT_TRUE(fs::exists(settling));
@@ -150,7 +178,7 @@ TEST_F(SettlingResume, SettlingFileOfAnotherBedIsNotResumed) {
     text.replace(text.find("settle = { "), 11, "settle = { relax_time_max = 0.01, ");
     return text;
   };
-  const std::string text = seed4(bed_scenario(save, 300));
+  const std::string text = seed4(bed_scenario(save, 300, settle_));
   Scenario s = load_scenario(testing::ScenarioFile("settling_other4", text), {});
   ::testing::internal::CaptureStderr();
   const Particles other = build_setup(s, 1, {}).sim->grains;
@@ -159,10 +187,10 @@ TEST_F(SettlingResume, SettlingFileOfAnotherBedIsNotResumed) {
   EXPECT_EQ(err.find("resuming"), std::string::npos) << err;
   // and it is the bed of seed 4 from the start
   const Particles fresh4 = [&] {
-    Scenario s4 =
-        load_scenario(testing::ScenarioFile("settling_fresh4",
-                                            seed4(bed_scenario(dir_ / "fresh4" / "bed.h5", 300))),
-                      {});
+    Scenario s4 = load_scenario(
+        testing::ScenarioFile("settling_fresh4",
+                              seed4(bed_scenario(dir_ / "fresh4" / "bed.h5", 300, settle_))),
+        {});
     return build_setup(s4, 1, {}).sim->grains;
   }();
   expect_same_bed(other, fresh4);
