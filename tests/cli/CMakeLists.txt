@@ -55,6 +55,7 @@ regolith_input_error(unknown_normal_model "base\\.toml: key 'contact\\.normal' =
 regolith_input_error(steps_per_contact_below_one "base\\.toml: key 'timestep\\.steps_per_contact' = 0\\.5: must be >= 1" validate ${BASE} --set timestep.steps_per_contact=0.5)
 regolith_input_error(min_steps_per_contact_below_one "base\\.toml: key 'timestep\\.min_steps_per_contact' = 0: must be >= 1" validate ${BASE} --set timestep.min_steps_per_contact=0)
 regolith_input_error(negative_bed_height "base\\.toml: key 'timestep\\.bed_height' = -1: must be >= 0 \\(m\\)" validate ${BASE} --set timestep.bed_height=-1)
+regolith_input_error(negative_unload_time "tagsam_quick\\.toml: key 'grains\\.bed\\.settle\\.unload_time' = -1: must be >= 0 \\(s; 0 = automatic\\)" validate ${CMAKE_SOURCE_DIR}/scenarios/tagsam_quick.toml --set grains.bed.settle.unload_time=-1)
 regolith_input_error(wall_unknown_material "base\\.toml: key 'walls\\.0\\.material' = \"sand\": unknown material \\(defined: glass\\)" validate ${BASE} --set walls.0.material=sand)
 regolith_input_error(wall_unknown_type "base\\.toml: key 'walls\\.0\\.type' = 'sphere': must be one of \"plane\", " validate ${BASE} --set walls.0.type=sphere)
 regolith_input_error(duplicate_wall_names "duplicate_walls\\.toml: key 'walls\\.1\\.name' = floor: another wall has this name" validate ${B}/duplicate_walls.toml)
