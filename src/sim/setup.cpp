@@ -721,27 +721,36 @@ void place_above_bed(Scenario& s, const Particles& grains, std::size_t bed_grain
       low = std::min(low, at_start.lowest_z());
       reach = std::max(reach, (wall.origin0 - body.com).norm() + wall.extent());
     }
-    const double surface = bed_surface_under(grains, bed_grains, body.com, reach, s.box);
+    double highest = 0;
+    double surface = bed_surface_under(grains, bed_grains, body.com, reach, s.box, -1, &highest);
     if (std::isnan(surface))
       throw InputError(s.path.string(), "bodies", body.name,
                        "clearance needs bed grains under the body to find the surface; none lie "
                        "within its reach (" +
                            std::to_string(reach) + " m)");
+    // a grain standing more than the clearance above that surface (a boulder settled with the
+    // bed): the clearance is taken above its top, so that the body does not start inside it
+    const bool boulder = highest > surface + clearance;
+    if (boulder) surface = highest;
     const double dz = surface + clearance - low;
     body.com.z() += dz;
     for (Wall& wall : s.walls)
       if (wall.body == int(b)) wall.origin0.z() += dz;
-    std::fprintf(stderr,
-                 "regolith: body '%s' placed with its lowest point %g m above the bed surface "
-                 "(z = %g m): moved by %+g m, centre of mass at z = %g m\n",
-                 body.name.c_str(), clearance, surface, dz, body.com.z());
+    std::fprintf(
+        stderr,
+        "regolith: body '%s' placed with its lowest point %g m above the %s (z = %g m): "
+        "moved by %+g m, centre of mass at z = %g m\n",
+        body.name.c_str(), clearance,
+        boulder ? "highest grain under it, which stands above the bed surface" : "bed surface",
+        surface, dz, body.com.z());
   }
 }
 
 }  // namespace
 
 double bed_surface_under(const Particles& grains, std::size_t bed_grains, const Vec3& x,
-                         double column, const PeriodicBox& box, std::int64_t exclude) {
+                         double column, const PeriodicBox& box, std::int64_t exclude,
+                         double* highest) {
   std::vector<double> tops;
   const PairSpace space(box);
   for (std::size_t i = 0; i < grains.size(); ++i) {
@@ -753,6 +762,7 @@ double bed_surface_under(const Particles& grains, std::size_t bed_grains, const 
   }
   if (tops.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::sort(tops.begin(), tops.end(), std::greater<double>());
+  if (highest) *highest = tops.front();
   const std::size_t n = std::min<std::size_t>(10, tops.size());
   double surface = 0;
   for (std::size_t i = 0; i < n; ++i) surface += tops[i] / double(n);

@@ -76,9 +76,11 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress);
 
 // m: the bed surface under x, the mean top (z + r) of the 10 highest bed grains (ids below
 // bed_grains, other than `exclude` (an intruder settled with the bed)) within a horizontal
-// distance `column` of x, across periodic faces; NaN if no bed grain lies there.
+// distance `column` of x, across periodic faces; NaN if no bed grain lies there. `highest`, if
+// given, receives the highest of those tops (a boulder's, where one stands in the column).
 double bed_surface_under(const Particles& grains, std::size_t bed_grains, const Vec3& x,
-                         double column, const PeriodicBox& box, std::int64_t exclude = -1);
+                         double column, const PeriodicBox& box, std::int64_t exclude = -1,
+                         double* highest = nullptr);
 
 // Grain-grain and grain-wall overlaps above max_initial_overlap * radius are refused, with an
 // InputError naming `file`: grains in slots >= first_checked against every grain and wall,
