@@ -193,8 +193,9 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
               density, material);
     return;
   }
-  // Lattice sites (nearest-neighbour distance = spacing) inside the region, at least r_max from
-  // its boundary, bottom layer first (see BedRegion::Lattice for the choice of lattice).
+  // Lattice sites (nearest-neighbour distance = spacing) inside the region, at least half a
+  // spacing from its boundary, bottom layer first (see BedRegion::Lattice for the choice of
+  // lattice).
   std::vector<Vec3> sites;
   const bool fcc = region.lattice == BedRegion::Lattice::kFcc;
   const double a = fcc ? spacing * std::sqrt(2.0) : spacing;  // cube edge
@@ -202,7 +203,14 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
                              Vec3(0, 0.5, 0.5)};
   const std::vector<Vec3> basis =
       fcc ? std::vector<Vec3>(fcc_basis, fcc_basis + 4) : std::vector<Vec3>{Vec3::Zero()};
-  const Vec3 room = hi - lo - Vec3::Constant(2 * r_max);
+  // A grain of radius r at a site is jittered by up to 0.5 spacing - r from it (below), so the
+  // sites keep 0.5 spacing from the region's faces (not r_max): every grain then lies inside the
+  // region. At r_max from them, a grain jittered past a face that is a wall's (the floor, a
+  // cylinder's side) overlapped it by up to gap x r_max / sqrt(3) (2.9% of a radius at gap =
+  // 0.05), which on the run's spring threw it up faster than v_max: a column of 1 mm glass beads
+  // passed the kick up like a Newton's cradle and its top bead left the container (measured).
+  const double margin = 0.5 * spacing;
+  const Vec3 room = hi - lo - Vec3::Constant(2 * margin);
   // Along a periodic axis that the region spans whole, the lattice tiles the period: n cells of
   // edge L / n >= a (stretched by less than one cell over the box), its planes of sites (every
   // edge, every half edge for fcc) half a plane spacing from the faces, so the fill has no seam
@@ -210,7 +218,7 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
   // faces: a jittered grain past one is wrapped to the other.
   int n[3];
   bool tiled[3] = {false, false, false};
-  Vec3 edge = Vec3::Constant(a), first = lo + Vec3::Constant(r_max);
+  Vec3 edge = Vec3::Constant(a), first = lo + Vec3::Constant(margin);
   for (int ax = 0; ax < 3; ++ax) {
     n[ax] = static_cast<int>(std::floor(room[ax] / a)) + 1;
     const double length = hi[ax] - lo[ax];
@@ -230,13 +238,13 @@ void place_grains(const std::vector<double>& radii_in, const BedRegion& region, 
             const Vec3 x = first + edge.cwiseProduct(Vec3(i, j, k) + b);
             bool clear = true;  // of the region's faces, but those of tiled axes
             for (int ax = 0; ax < 3; ++ax)
-              clear = clear && (tiled[ax] || (x[ax] - lo[ax] >= r_max - 1e-12 &&
-                                              hi[ax] - x[ax] >= r_max - 1e-12));
+              clear = clear && (tiled[ax] || (x[ax] - lo[ax] >= margin - 1e-12 &&
+                                              hi[ax] - x[ax] >= margin - 1e-12));
             if (!clear) continue;
             if (region.kind == BedRegion::Kind::kCylinder) {
               const double rho =
                   std::hypot(x.x() - region.base_center.x(), x.y() - region.base_center.y());
-              if (rho > region.radius - r_max) continue;
+              if (rho > region.radius - margin) continue;
             }
             // a grain at this site stays within half a spacing of it (its jitter: below)
             if (!clear_of(x, 0.5 * spacing, around, 0.0, space)) continue;

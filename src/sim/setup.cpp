@@ -37,6 +37,9 @@ std::string bed_fingerprint(const Scenario& s, const DerivedTimestep& d) {
   // lattices that tile a periodic box (since v5's beds were saved)
   if (s.box.any() && s.bed.region.lattice != BedRegion::Lattice::kRandom)
     f << "periodic lattice tiles the box\n";
+  // lattice sites half a spacing from the region's faces, so no jittered grain pokes out (since
+  // the beds of 2026-12-18; random beds are placed as before)
+  if (s.bed.region.lattice != BedRegion::Lattice::kRandom) f << "lattice sites clear the faces\n";
   f << s.bed_inputs;
   return f.str();
 }

@@ -61,6 +61,46 @@ TEST(BedPlacement, RandomPlacementKeepsEveryGrainClearOfTheOthersAndInsideTheCyl
   EXPECT_LT(closest, 1.05);  // grains do get close: the placement is dense, not sparse
 }
 
+// The lattices (simple cubic, fcc): a grain jittered about its site stays inside the region, so
+// it does not start overlapping a wall that bounds it (before, a bottom grain could lie up to
+// gap x r_max / sqrt(3) below the floor). Mono grains fill their cells: their jitter is largest.
+TEST(BedPlacement, LatticePlacementKeepsEveryGrainInsideTheRegion) {
+  for (const auto lattice : {BedRegion::Lattice::kCubic, BedRegion::Lattice::kFcc}) {
+    for (const bool in_cylinder : {true, false}) {
+      BedRegion region = cylinder(0.012, 0.05);
+      region.lattice = lattice;
+      if (!in_cylinder) {
+        region.kind = BedRegion::Kind::kBox;
+        region.lo = Vec3(-0.01, -0.01, 0.0);
+        region.hi = Vec3(0.01, 0.012, 0.03);
+      }
+      std::mt19937_64 rng(5);
+      const std::vector<double> radii(500, 1e-3);
+      Particles p;
+      place_grains(radii, region, 0.05, 2500.0, 0, 0, rng, p, "bed.toml", "grains.bed.region");
+      ASSERT_EQ(p.size(), 500u);
+      Vec3 lo, hi;
+      region.bounds(lo, hi);
+      double worst = 1e300;  // the smallest distance of a grain's surface inside a face (m)
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const Vec3 x = p.position[i];
+        const double r = p.radius[i];
+        for (int a = 0; a < 3; ++a) {
+          if (in_cylinder && a < 2) continue;  // the cylinder's side instead of x and y
+          worst = std::min({worst, x[a] - r - lo[a], hi[a] - x[a] - r});
+        }
+        if (in_cylinder)
+          worst = std::min(
+              worst,
+              region.radius -
+                  std::hypot(x.x() - region.base_center.x(), x.y() - region.base_center.y()) - r);
+      }
+      EXPECT_GE(worst, -1e-15) << "lattice " << int(lattice)
+                               << (in_cylinder ? " cylinder" : " box");
+    }
+  }
+}
+
 TEST(BedPlacement, RandomPlacementFillsTheBottomAtAboutAThirdPackingFraction) {
   // 3000 grains of mean volume 2.72 cm^3 (the power law's <R^3> = 0.650 cm^3): at a packing
   // fraction of 0.3 in a cylinder of 0.2 m radius they fill 0.217 m, and the points are drawn

@@ -21,8 +21,7 @@ namespace {
 // 500 glass beads of 1 mm in a cylinder of 12 mm radius (~1 cm deep), a 3 mm disk (a flat body:
 // its lowest point is its centre) above the middle, and optionally a fixed bead of 5 mm radius
 // settled with the bed at its middle, its centre 8 mm up (its top 13 mm up). Settled on 0.04 k_n
-// (as the small glass bed of test_bed_relaxation.cpp): on k_n itself a bead was thrown out of
-// the container while this bed settled (measured; noted in issue 11).
+// (as the small glass bed of test_bed_relaxation.cpp), which is quicker.
 std::string scenario(bool boulder) {
   std::string s = R"(
 [simulation]
