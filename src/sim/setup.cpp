@@ -138,18 +138,26 @@ class SettlingFile {
     }
     std::istringstream in(c.scenario_toml.substr(head.size()));
     std::string phase;
-    in >> phase >> mark.fall >> mark.settled_time >> mark.stage_t0 >> mark.stage_step0 >>
-        mark.unload_s >> mark.unload_s_next >> mark.hold_end >> mark.fire_alpha >>
-        mark.fire_positive;
-    if (!in) return false;
+    SettlingMark read;  // into the caller's mark only once it has been read whole
+    in >> phase >> read.fall >> read.settled_time >> read.stage_t0 >> read.stage_step0 >>
+        read.unload_s >> read.unload_s_next >> read.hold_end >> read.fire_alpha >>
+        read.fire_positive;
     if (phase == "settling")
-      mark.stage = SettlingStage::kSettling;
+      read.stage = SettlingStage::kSettling;
     else if (phase == "unloading")
-      mark.stage = SettlingStage::kUnloading;
+      read.stage = SettlingStage::kUnloading;
     else if (phase == "relaxing")
-      mark.stage = SettlingStage::kRelaxing;
+      read.stage = SettlingStage::kRelaxing;
     else
+      in.setstate(std::ios::failbit);
+    if (!in) {
+      std::fprintf(stderr,
+                   "note: %s is not used (its line of where the settling stood is not this "
+                   "version's); settling the bed from the start\n",
+                   path_.string().c_str());
       return false;
+    }
+    mark = read;
     state = std::move(c);
     const char* what[] = {"settling", "unloading", "relaxation"};
     std::fprintf(stderr, "regolith: resuming the bed's %s from %s at t = %g s (step %lld)\n",
@@ -335,7 +343,7 @@ std::int64_t unload_bed(CheckpointState& bed, const FrictionlessWalls& fw,
     mark.hold_end = -1;
   }
   const std::int64_t step0 = mark.stage_step0;
-  st.gravity = u.at(mark.unload_s);  // the gravity of the forces restore() computes
+  st.gravity = u.at(mark.unload_s);  // the gravity of the state's step (its saved forces)
   Simulation sim(bed.particles, fw.walls, fw.materials, soft, fw.overrides, st);
   sim.restore(bed);
   if (fresh) file.save(sim, mark, true);  // the settled bed, for a resumption
@@ -346,8 +354,17 @@ std::int64_t unload_bed(CheckpointState& bed, const FrictionlessWalls& fw,
   const std::int64_t max_steps = std::llround(u.time_max / st.dt);
   const double decay = std::exp(-u.damping * st.dt);
   const std::size_t n = sim.grains.size();
+  // the weight the walls carry: of the grains that move (fixed grains feel no walls and hold up
+  // the grains on them, by an amount not known: then the ramp does not wait, as relax_bed then
+  // tests the energy alone)
   double mass = 0;
-  for (double m : sim.grains.mass) mass += m;
+  bool any_fixed = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (sim.grains.fixed(i))
+      any_fixed = true;
+    else
+      mass += sim.grains.mass[i];
+  }
   while (!(hold_end >= 0 && sim.step_index() >= hold_end) && sim.step_index() - step0 < max_steps) {
     sim.set_gravity(u.at(s_now));
     try {
@@ -364,7 +381,8 @@ std::int64_t unload_bed(CheckpointState& bed, const FrictionlessWalls& fw,
       const Vec3 down = g / g.norm();
       double walls = 0;
       for (const Vec3& f : sim.diagnostics().wall_force) walls += f.dot(down);
-      const bool lagging = walls > (1 + kUnloadLag) * mass * g.norm();
+      const bool lagging =
+          !any_fixed && !fw.walls.empty() && walls > (1 + kUnloadLag) * mass * g.norm();
       double s_next = s_now;
       if (!lagging && s_now < 1) s_next = std::min(1.0, s_now + ds);
       if (s_next >= 1 && hold_end < 0)
@@ -383,12 +401,20 @@ std::int64_t unload_bed(CheckpointState& bed, const FrictionlessWalls& fw,
       s_now = s_next;
     }
   }
-  if (!(hold_end >= 0 && sim.step_index() >= hold_end))
-    std::fprintf(stderr,
-                 "warning: the bed's unloading reached grains.bed.settle.relax_time_max = %g s "
-                 "at %.0f%% of its gravity ramp (the walls pushing more than %g times the weight "
-                 "under the ramp's gravity): the relaxation starts from there\n",
-                 u.time_max, 100 * s_now, 1 + kUnloadLag);
+  if (!(hold_end >= 0 && sim.step_index() >= hold_end)) {
+    if (hold_end >= 0)
+      std::fprintf(
+          stderr,
+          "warning: the bed's unloading reached grains.bed.settle.relax_time_max = %g s in "
+          "its hold at the end of the gravity ramp: the relaxation starts from there\n",
+          u.time_max);
+    else
+      std::fprintf(stderr,
+                   "warning: the bed's unloading reached grains.bed.settle.relax_time_max = %g s "
+                   "at %.0f%% of its gravity ramp (the walls pushing more than %g times the "
+                   "weight under the ramp's gravity): the relaxation starts from there\n",
+                   u.time_max, 100 * s_now, 1 + kUnloadLag);
+  }
   bed = sim.checkpoint(bed.scenario_toml);
   return sim.step_index() - step0;
 }
@@ -881,10 +907,19 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
         w.frame0 = w.frame;
         w.motion.kind = MotionKind::kFixed;
       }
+      // the mean mass and radius of the grains that move (a fixed boulder is not one of them),
+      // summed in the order of their ids: a resumed bed's grains are in another memory order
+      // (re-sorted while settling), and these means set the unloading's every step
       double mean_mass = 0, mean_r = 0;
-      for (std::size_t i = 0; i < bed.size(); ++i) {
-        mean_mass += bed.mass[i] / bed.size();
-        mean_r += bed.radius[i] / bed.size();
+      {
+        std::vector<std::pair<std::int64_t, std::size_t>> by_id;
+        for (std::size_t i = 0; i < bed.size(); ++i)
+          if (bed.inv_mass[i] > 0) by_id.emplace_back(bed.id[i], i);
+        std::sort(by_id.begin(), by_id.end());
+        for (const auto& [id, i] : by_id) {
+          mean_mass += bed.mass[i] / by_id.size();
+          mean_r += bed.radius[i] / by_id.size();
+        }
       }
       const double g = std::max(st.gravity.norm(), 1e-12);
       const double threshold =

@@ -13,9 +13,11 @@
 namespace regolith {
 
 // Called now and then while a bed settles, unloads and relaxes (build_setup): the phase, the
-// simulated time of that phase (s, from 0 at its start) and its bound (s: the phase ends there at
-// the latest; the unloading always runs to it), the step, the kinetic energy per grain (J) and
-// the threshold it must fall below (J; the unloading shows the relaxation's).
+// simulated time of that phase (s, from 0 at its start; the unloading's is how far its ramp and
+// hold have gone, which leaves out the ramp's waits) and its bound (s: the settling and the
+// relaxation end there at the latest; the unloading's nominal ramp and hold), the step, the
+// kinetic energy per grain (J) and the threshold it must fall below (J; the unloading shows the
+// relaxation's).
 enum class SettlePhase { kSettling, kUnloading, kRelaxing };
 using SettleProgress = std::function<void(SettlePhase phase, double time, double bound,
                                           long long step, double ke_per_grain, double threshold)>;

@@ -26,12 +26,16 @@ namespace fs = std::filesystem;
 // the small glass bed of tests/unit/test_bed_relaxation.cpp, saved to `save`, its settling saved
 // every `checkpoint_wall_interval` s of wall time, with `settle` added to its settle table
 std::string bed_scenario(const fs::path& save, double checkpoint_wall_interval,
-                         const std::string& settle) {
+                         const std::string& settle, const std::string& size = "") {
   std::string text = testing::kSmallGlassBed;
   const std::string seed = "seed = 3\n";
   text.replace(text.find(seed), seed.size(), seed + "save = \"" + save.string() + "\"\n");
   const std::string f = "settle = { ";
   text.replace(text.find(f), f.size(), f + settle);
+  if (!size.empty()) {
+    const std::string mono = "size = { type = \"mono\", radius = 1e-3 }";
+    text.replace(text.find(mono), mono.size(), size);
+  }
   return text + "[output]\ncheckpoint_wall_interval = " + std::to_string(checkpoint_wall_interval) +
          "\n";
 }
@@ -49,7 +53,8 @@ class SettlingResume : public ::testing::Test {
   Particles settled(const std::string& name, double interval, const SettleProgress& progress) {
     const fs::path save = dir_ / name / "bed.h5";
     Scenario s = load_scenario(
-        testing::ScenarioFile("settling_" + name, bed_scenario(save, interval, settle_)), {});
+        testing::ScenarioFile("settling_" + name, bed_scenario(save, interval, settle_, size_)),
+        {});
     return build_setup(s, 1, progress).sim->grains;
   }
   // The same, and what it printed on stderr (the "resuming ..." line).
@@ -61,6 +66,7 @@ class SettlingResume : public ::testing::Test {
   }
   fs::path dir_;
   std::string settle_;  // keys added to the bed's settle table
+  std::string size_;    // another size distribution for the bed, if not empty
 };
 
 // every grain's position and velocity the same to the last bit
@@ -143,6 +149,23 @@ TEST_F(SettlingResume, InterruptedWhileUnloadingTheSameCommandEndsWithTheSameBed
       << err;
   expect_same_bed(resumed, reference);
   EXPECT_FALSE(fs::exists(settling));
+}
+
+// Grains of several sizes. (The means that set the unloading's ramp and drag are summed in id
+// order, which the re-sorting while a bed settles cannot change; on this small bed the sums in
+// memory order came out the same, measured, so the test does not tell the two apart.)
+TEST_F(SettlingResume, MixedSizesInterruptedWhileUnloadingEndWithTheSameBed) {
+  size_ = "size = { type = \"normal\", mean = 1e-3, sigma = 1e-4, cutoff_sigmas = 2.0 }";
+  const Particles reference = settled("reference", 300, {});
+  try {
+    settled("cut", 300, stop_at(2, SettlePhase::kUnloading, Interrupted{15, {}}));
+    FAIL() << "the unloading was not interrupted";
+  } catch (const Interrupted&) {
+  }
+  std::string err;
+  const Particles resumed = settled_saying("cut", err);
+  EXPECT_NE(err.find("resuming the bed's unloading"), std::string::npos) << err;
+  expect_same_bed(resumed, reference);
 }
 
 // A crash leaves no chance to save: what the last save on the wall clock holds is resumed
