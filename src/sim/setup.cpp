@@ -354,17 +354,11 @@ std::int64_t unload_bed(CheckpointState& bed, const FrictionlessWalls& fw,
   const std::int64_t max_steps = std::llround(u.time_max / st.dt);
   const double decay = std::exp(-u.damping * st.dt);
   const std::size_t n = sim.grains.size();
-  // the weight the walls carry: of the grains that move (fixed grains feel no walls and hold up
-  // the grains on them, by an amount not known: then the ramp does not wait, as relax_bed then
-  // tests the energy alone)
+  // the most the walls carry at rest: the weight of the grains that move (fixed grains feel no
+  // walls, and hold up the grains that rest on them)
   double mass = 0;
-  bool any_fixed = false;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (sim.grains.fixed(i))
-      any_fixed = true;
-    else
-      mass += sim.grains.mass[i];
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!sim.grains.fixed(i)) mass += sim.grains.mass[i];
   while (!(hold_end >= 0 && sim.step_index() >= hold_end) && sim.step_index() - step0 < max_steps) {
     sim.set_gravity(u.at(s_now));
     try {
@@ -381,8 +375,7 @@ std::int64_t unload_bed(CheckpointState& bed, const FrictionlessWalls& fw,
       const Vec3 down = g / g.norm();
       double walls = 0;
       for (const Vec3& f : sim.diagnostics().wall_force) walls += f.dot(down);
-      const bool lagging =
-          !any_fixed && !fw.walls.empty() && walls > (1 + kUnloadLag) * mass * g.norm();
+      const bool lagging = !fw.walls.empty() && walls > (1 + kUnloadLag) * mass * g.norm();
       double s_next = s_now;
       if (!lagging && s_now < 1) s_next = std::min(1.0, s_now + ds);
       if (s_next >= 1 && hold_end < 0)
@@ -454,8 +447,11 @@ BedRelaxation relax_bed(CheckpointState& bed, const FrictionlessWalls& fw, const
   r.ke_target = ke_target;
   const double g = st.gravity.norm();
   const Vec3 down = g > 0 ? Vec3(st.gravity / g) : Vec3::Zero();
+  // the most the walls carry at rest: the weight of the grains that move (fixed grains feel no
+  // walls, and hold up the grains that rest on them), which the one-sided test needs no more of
   double mass = 0;
-  for (double m : relax.grains.mass) mass += m;
+  for (std::size_t i = 0; i < relax.grains.size(); ++i)
+    if (!relax.grains.fixed(i)) mass += relax.grains.mass[i];
   r.weight = mass * g;
   // without gravity the walls must carry nothing: to 2% of the weight under the settling gravity
   const double tolerance = kRelaxForceTolerance * mass * (g > 0 ? g : settling_gravity);
@@ -473,16 +469,12 @@ BedRelaxation relax_bed(CheckpointState& bed, const FrictionlessWalls& fw, const
   fire.alpha = mark.fire_alpha;  // (the defaults for a relaxation that starts now)
   fire.positive = mark.fire_positive;
   if (relax.step_index() == step0) file.save(relax, mark, true);
-  // fixed grains feel no walls and hold up the grains on them: the walls carry less than the
-  // weight, by an amount not known, so only the energy is tested then
-  bool any_fixed = false;
-  for (std::size_t i = 0; i < n; ++i) any_fixed = any_fixed || relax.grains.fixed(i);
   auto measure = [&] {
     r.ke_per_grain = relax.kinetic_energy() / n;
     r.wall_force = 0;
     for (const Vec3& f : relax.diagnostics().wall_force) r.wall_force += f.dot(down);
     const bool at_rest = r.ke_per_grain < ke_target;
-    const bool carried = fw.walls.empty() || any_fixed || r.wall_force - r.weight <= tolerance;
+    const bool carried = fw.walls.empty() || r.wall_force - r.weight <= tolerance;
     return at_rest && carried;
   };
   // (measured after steps only: the state restore() leaves has no wall forces yet)
