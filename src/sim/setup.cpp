@@ -142,14 +142,14 @@ class SettlingFile {
     in >> phase >> read.fall >> read.settled_time >> read.stage_t0 >> read.stage_step0 >>
         read.unload_s >> read.unload_s_next >> read.hold_end >> read.fire_alpha >>
         read.fire_positive;
-    if (phase == "settling")
-      read.stage = SettlingStage::kSettling;
-    else if (phase == "unloading")
-      read.stage = SettlingStage::kUnloading;
-    else if (phase == "relaxing")
-      read.stage = SettlingStage::kRelaxing;
-    else
-      in.setstate(std::ios::failbit);
+    bool known = false;
+    for (SettlingStage st :
+         {SettlingStage::kSettling, SettlingStage::kUnloading, SettlingStage::kRelaxing})
+      if (phase == stage_name(st)) {
+        read.stage = st;
+        known = true;
+      }
+    if (!known) in.setstate(std::ios::failbit);
     if (!in) {
       std::fprintf(stderr,
                    "note: %s is not used (its line of where the settling stood is not this "
@@ -241,6 +241,22 @@ FrictionlessWalls frictionless_walls(const Scenario& s, const std::vector<Wall>&
   return f;
 }
 
+// kg: the mass of the grains that move, the most the still walls carry at rest (fixed grains feel
+// no walls, and hold up the grains that rest on them).
+double moving_mass(const Particles& p) {
+  double mass = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!p.fixed(i)) mass += p.mass[i];
+  return mass;
+}
+
+// N: the walls' force along `down` at the last pass.
+double wall_force_along(const Simulation& sim, const Vec3& down) {
+  double f = 0;
+  for (const Vec3& w : sim.diagnostics().wall_force) f += w.dot(down);
+  return f;
+}
+
 // FIRE, the fast inertial relaxation engine (Bitzek, Koskinen, Gaehler, Moseler and Gumbsch
 // 2006, Phys. Rev. Lett. 97, 170201), at the run's fixed step: after every step the velocities
 // are turned towards the forces, v <- (1 - alpha) v + alpha |v| F^ (|v| and F^ over all grains,
@@ -260,7 +276,7 @@ struct Fire {
   void apply(Particles& p) {
     double power = 0, vv = 0, ff = 0, ww = 0, tt = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.inv_mass[i] == 0) continue;  // fixed
+      if (p.fixed(i)) continue;
       power += p.force[i].dot(p.velocity[i]) + p.torque[i].dot(p.spin[i]);
       vv += p.velocity[i].squaredNorm();
       ff += p.force[i].squaredNorm();
@@ -279,7 +295,7 @@ struct Fire {
     const double cv = ff > 0 ? alpha * std::sqrt(vv / ff) : 0;
     const double cw = tt > 0 ? alpha * std::sqrt(ww / tt) : 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.inv_mass[i] == 0) continue;
+      if (p.fixed(i)) continue;
       p.velocity[i] = (1 - alpha) * p.velocity[i] + cv * p.force[i];
       p.spin[i] = (1 - alpha) * p.spin[i] + cw * p.torque[i];
     }
@@ -354,11 +370,7 @@ std::int64_t unload_bed(CheckpointState& bed, const FrictionlessWalls& fw,
   const std::int64_t max_steps = std::llround(u.time_max / st.dt);
   const double decay = std::exp(-u.damping * st.dt);
   const std::size_t n = sim.grains.size();
-  // the most the walls carry at rest: the weight of the grains that move (fixed grains feel no
-  // walls, and hold up the grains that rest on them)
-  double mass = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (!sim.grains.fixed(i)) mass += sim.grains.mass[i];
+  const double mass = moving_mass(sim.grains);
   while (!(hold_end >= 0 && sim.step_index() >= hold_end) && sim.step_index() - step0 < max_steps) {
     sim.set_gravity(u.at(s_now));
     try {
@@ -373,8 +385,7 @@ std::int64_t unload_bed(CheckpointState& bed, const FrictionlessWalls& fw,
     if ((sim.step_index() - step0) % check_every == 0) {
       const Vec3 g = sim.settings().gravity;
       const Vec3 down = g / g.norm();
-      double walls = 0;
-      for (const Vec3& f : sim.diagnostics().wall_force) walls += f.dot(down);
+      const double walls = wall_force_along(sim, down);
       const bool lagging = !fw.walls.empty() && walls > (1 + kUnloadLag) * mass * g.norm();
       double s_next = s_now;
       if (!lagging && s_now < 1) s_next = std::min(1.0, s_now + ds);
@@ -429,8 +440,9 @@ constexpr double kRelaxForceTolerance = 0.02;
 // overlaps that would push the bed up at t = 0; a deficit is grains not resting on the bed yet,
 // which under the kinetic-energy target have fallen less than ~1e-4 of a radius (KE < 1e-4 m g r
 // by default): at 2e-5 m/s^2 the run's overlaps are ~1e-11 m, and a 20,000-grain bed unloaded to
-// them had its walls carrying 54% of its weight at rest to 1e-18 J per grain, the rest of it
-// closing gaps of ~1e-7 m (measured), which would take the relaxation seconds. After the
+// them ended its relaxation with the walls carrying 56% of its weight at 6e-19 J per grain, 6% of
+// its grains apart from all others by a median 7e-14 m (measured, docs/scenarios.md step 4):
+// closing those gaps would take the relaxation seconds, and the run does it harmlessly. After the
 // unloading the overlaps are the run's already and this takes few steps; it also catches what
 // the unloading left (a bed settled on a stiffer spring sinks into the run's overlaps here).
 // `mark` says whether `bed` is a settled bed (not relaxing yet) or a relaxation resumed from its
@@ -447,11 +459,7 @@ BedRelaxation relax_bed(CheckpointState& bed, const FrictionlessWalls& fw, const
   r.ke_target = ke_target;
   const double g = st.gravity.norm();
   const Vec3 down = g > 0 ? Vec3(st.gravity / g) : Vec3::Zero();
-  // the most the walls carry at rest: the weight of the grains that move (fixed grains feel no
-  // walls, and hold up the grains that rest on them), which the one-sided test needs no more of
-  double mass = 0;
-  for (std::size_t i = 0; i < relax.grains.size(); ++i)
-    if (!relax.grains.fixed(i)) mass += relax.grains.mass[i];
+  const double mass = moving_mass(relax.grains);  // the one-sided test needs no more of it
   r.weight = mass * g;
   // without gravity the walls must carry nothing: to 2% of the weight under the settling gravity
   const double tolerance = kRelaxForceTolerance * mass * (g > 0 ? g : settling_gravity);
@@ -471,8 +479,7 @@ BedRelaxation relax_bed(CheckpointState& bed, const FrictionlessWalls& fw, const
   if (relax.step_index() == step0) file.save(relax, mark, true);
   auto measure = [&] {
     r.ke_per_grain = relax.kinetic_energy() / n;
-    r.wall_force = 0;
-    for (const Vec3& f : relax.diagnostics().wall_force) r.wall_force += f.dot(down);
+    r.wall_force = wall_force_along(relax, down);
     const bool at_rest = r.ke_per_grain < ke_target;
     const bool carried = fw.walls.empty() || r.wall_force - r.weight <= tolerance;
     return at_rest && carried;
@@ -488,7 +495,7 @@ BedRelaxation relax_bed(CheckpointState& bed, const FrictionlessWalls& fw, const
                              e.what());
     }
     if (first) {  // (of the resumed state, when resumed)
-      for (const Vec3& f : relax.diagnostics().wall_force) r.wall_force_start += f.dot(down);
+      r.wall_force_start = wall_force_along(relax, down);
       first = false;
     }
     fire.apply(relax.grains);
@@ -906,7 +913,7 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
       {
         std::vector<std::pair<std::int64_t, std::size_t>> by_id;
         for (std::size_t i = 0; i < bed.size(); ++i)
-          if (bed.inv_mass[i] > 0) by_id.emplace_back(bed.id[i], i);
+          if (!bed.fixed(i)) by_id.emplace_back(bed.id[i], i);
         std::sort(by_id.begin(), by_id.end());
         for (const auto& [id, i] : by_id) {
           mean_mass += bed.mass[i] / by_id.size();
