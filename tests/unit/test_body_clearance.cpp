@@ -8,48 +8,37 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "../support/scenario_file.hpp"
+#include "../support/small_glass_bed.hpp"
 #include "io/scenario_reader.hpp"
 #include "sim/setup.hpp"
 
 namespace regolith {
 namespace {
 
-// 500 glass beads of 1 mm in a cylinder of 12 mm radius (~1 cm deep), a 3 mm disk (a flat body:
-// its lowest point is its centre) above the middle, and optionally a fixed bead of 5 mm radius
-// settled with the bed at its middle, its centre 8 mm up (its top 13 mm up). Settled on 0.04 k_n
-// (as the small glass bed of test_bed_relaxation.cpp), which is quicker.
+// Every `from` in `text` replaced by `to`; throws if there is none (the shared bed changed).
+void replace_all(std::string& text, const std::string& from, const std::string& to) {
+  std::size_t at = text.find(from);
+  if (at == std::string::npos) throw std::logic_error("no '" + from + "' in the scenario");
+  for (; at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+}
+
+// The small glass bed (tests/support/small_glass_bed.hpp, settled on 0.04 k_n) widened: 500
+// beads of 1 mm in a cylinder of 12 mm radius (~1 cm deep), filled from 5 cm; a 3 mm disk (a
+// flat body: its lowest point is its centre) above the middle, and optionally a fixed bead of
+// 5 mm radius settled with the bed at its middle, its centre 8 mm up (its top 13 mm up).
 std::string scenario(bool boulder) {
-  std::string s = R"(
-[simulation]
-duration = 1e-5
-gravity = [0.0, 0.0, -9.81]
-threads = 1
-[materials.glass]
-preset = "glass_beads"
-[contact]
-k_n = "auto"
-[timestep]
-dt = "auto"
-v_max = 1.0
-[[walls]]
-name = "floor"
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-material = "glass"
-[[walls]]
-name = "side"
-type = "cylinder"
-base_center = [0.0, 0.0, 0.0]
-axis = [0.0, 0.0, 1.0]
-radius = 0.012
-height = 0.06
-side = "inner"
-material = "glass"
+  std::string s = testing::kSmallGlassBed;
+  replace_all(s, "radius = 0.008", "radius = 0.012");    // the side wall and the region
+  replace_all(s, "height = 0.06 }", "height = 0.05 }");  // the region
+  replace_all(s, "count = 300", "count = 500");
+  replace_all(s, "seed = 3", "seed = 5");
+  s += R"(
 [[walls]]
 name = "plate"
 type = "disk"
@@ -63,13 +52,6 @@ mass = 1e-4
 centre_of_mass = [0.0, 0.0, 0.05]
 principal_moments = [2.25e-10, 2.25e-10, 4.5e-10]
 clearance = 0.001
-[grains.bed]
-count = 500
-material = "glass"
-seed = 5
-size = { type = "mono", radius = 1e-3 }
-region = { type = "cylinder", base_center = [0.0, 0.0, 0.0], radius = 0.012, height = 0.05 }
-settle = { time_max = 0.5, stiffness_factor = 0.04 }
 )";
   if (boulder)
     s += R"(

@@ -40,6 +40,25 @@ std::string bed_scenario(const fs::path& save, double checkpoint_wall_interval,
          "\n";
 }
 
+// every grain's position and velocity the same to the last bit
+void expect_same_bed(const Particles& a, const Particles& b) {
+  ASSERT_EQ(a.size(), b.size());
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a.id[i] != b.id[i] || a.position[i] != b.position[i] || a.velocity[i] != b.velocity[i])
+      ++differing;
+  EXPECT_EQ(differing, 0u) << "of " << a.size() << " grains";
+}
+
+// A progress callback that throws `E` at its `n`th call in the given phase.
+template <typename E>
+SettleProgress stop_at(int n, SettlePhase in, E e) {
+  auto calls = std::make_shared<int>(0);
+  return [=](SettlePhase phase, double, double, long long, double, double) {
+    if (phase == in && ++*calls == n) throw e;
+  };
+}
+
 class SettlingResume : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -64,29 +83,31 @@ class SettlingResume : public ::testing::Test {
     err = ::testing::internal::GetCapturedStderr();
     return p;
   }
+  // The bed settled straight through, and the same bed cut short by SIGTERM at the `n`th
+  // progress call of `phase` and then run again: the second run says it resumes the bed's `what`
+  // from the settling file, ends with the straight bed bit for bit, and removes that file.
+  void expect_cut_and_resumed_is_straight(SettlePhase phase, int n, const std::string& what) {
+    const Particles reference = settled("reference", 300, {});
+    const fs::path settling = dir_ / "cut" / "bed.settling.h5";
+    try {
+      settled("cut", 300, stop_at(n, phase, Interrupted{15, {}}));
+      FAIL() << "the " << what << " was not interrupted";
+    } catch (const Interrupted& i) {
+      EXPECT_EQ(i.saved, settling.string());
+    }
+    ASSERT_TRUE(fs::exists(settling));
+    std::string err;
+    const Particles resumed = settled_saying("cut", err);
+    EXPECT_NE(err.find("resuming the bed's " + what + " from " + settling.string()),
+              std::string::npos)
+        << err;
+    expect_same_bed(resumed, reference);
+    EXPECT_FALSE(fs::exists(settling));
+  }
   fs::path dir_;
   std::string settle_;  // keys added to the bed's settle table
   std::string size_;    // another size distribution for the bed, if not empty
 };
-
-// every grain's position and velocity the same to the last bit
-void expect_same_bed(const Particles& a, const Particles& b) {
-  ASSERT_EQ(a.size(), b.size());
-  std::size_t differing = 0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (a.id[i] != b.id[i] || a.position[i] != b.position[i] || a.velocity[i] != b.velocity[i])
-      ++differing;
-  EXPECT_EQ(differing, 0u) << "of " << a.size() << " grains";
-}
-
-// A progress callback that throws `E` at its `n`th call in the given phase.
-template <typename E>
-SettleProgress stop_at(int n, SettlePhase in, E e) {
-  auto calls = std::make_shared<int>(0);
-  return [=](SettlePhase phase, double, double, long long, double, double) {
-    if (phase == in && ++*calls == n) throw e;
-  };
-}
 
 TEST_F(SettlingResume, InterruptedWhileSettlingTheSameCommandEndsWithTheSameBed) {
   const Particles reference = settled("reference", 300, {});
@@ -115,40 +136,12 @@ TEST_F(SettlingResume, InterruptedWhileSettlingTheSameCommandEndsWithTheSameBed)
 // target, 1e-11 J, the unloaded bed is at rest at the first).
 TEST_F(SettlingResume, InterruptedWhileRelaxingTheSameCommandEndsWithTheSameBed) {
   settle_ = "ke_per_grain = 1e-14, ";
-  const Particles reference = settled("reference", 300, {});
-  const fs::path settling = dir_ / "cut" / "bed.settling.h5";
-  try {
-    settled("cut", 300, stop_at(2, SettlePhase::kRelaxing, Interrupted{15, {}}));
-    FAIL() << "the relaxation was not interrupted";
-  } catch (const Interrupted& i) {
-    EXPECT_EQ(i.saved, settling.string());
-  }
-  ASSERT_TRUE(fs::exists(settling));
-  std::string err;
-  const Particles resumed = settled_saying("cut", err);
-  EXPECT_NE(err.find("resuming the bed's relaxation from " + settling.string()), std::string::npos)
-      << err;
-  expect_same_bed(resumed, reference);
-  EXPECT_FALSE(fs::exists(settling));
+  expect_cut_and_resumed_is_straight(SettlePhase::kRelaxing, 2, "relaxation");
 }
 
 // The unloading (gravity ramped on the soft spring) resumes at its step, with that step's gravity.
 TEST_F(SettlingResume, InterruptedWhileUnloadingTheSameCommandEndsWithTheSameBed) {
-  const Particles reference = settled("reference", 300, {});
-  const fs::path settling = dir_ / "cut" / "bed.settling.h5";
-  try {
-    settled("cut", 300, stop_at(2, SettlePhase::kUnloading, Interrupted{15, {}}));
-    FAIL() << "the unloading was not interrupted";
-  } catch (const Interrupted& i) {
-    EXPECT_EQ(i.saved, settling.string());
-  }
-  ASSERT_TRUE(fs::exists(settling));
-  std::string err;
-  const Particles resumed = settled_saying("cut", err);
-  EXPECT_NE(err.find("resuming the bed's unloading from " + settling.string()), std::string::npos)
-      << err;
-  expect_same_bed(resumed, reference);
-  EXPECT_FALSE(fs::exists(settling));
+  expect_cut_and_resumed_is_straight(SettlePhase::kUnloading, 2, "unloading");
 }
 
 // Grains of several sizes. (The means that set the unloading's ramp and drag are summed in id
@@ -156,16 +149,7 @@ TEST_F(SettlingResume, InterruptedWhileUnloadingTheSameCommandEndsWithTheSameBed
 // memory order came out the same, measured, so the test does not tell the two apart.)
 TEST_F(SettlingResume, MixedSizesInterruptedWhileUnloadingEndWithTheSameBed) {
   size_ = "size = { type = \"normal\", mean = 1e-3, sigma = 1e-4, cutoff_sigmas = 2.0 }";
-  const Particles reference = settled("reference", 300, {});
-  try {
-    settled("cut", 300, stop_at(2, SettlePhase::kUnloading, Interrupted{15, {}}));
-    FAIL() << "the unloading was not interrupted";
-  } catch (const Interrupted&) {
-  }
-  std::string err;
-  const Particles resumed = settled_saying("cut", err);
-  EXPECT_NE(err.find("resuming the bed's unloading"), std::string::npos) << err;
-  expect_same_bed(resumed, reference);
+  expect_cut_and_resumed_is_straight(SettlePhase::kUnloading, 2, "unloading");
 }
 
 // A crash leaves no chance to save: what the last save on the wall clock holds is resumed
