@@ -178,37 +178,35 @@ REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
       note_overlap_ratio(st.max_overlap_ratio, b.overlap[l], std::min(b.ri[l], b.rj[l]));
     }
   };
-  int n = 0;
-  for (std::size_t q = 0; q < count; ++q) {
-    const std::uint32_t i = rows[q];
-    const std::uint32_t k0 = list.row_start[i], k1 = list.row_start[i + 1];
-    if (k0 == k1) continue;
-    const Vec3 xi = x[i], vi = v[i], wi = w[i];
-    const double ri = r[i], inv_mass_i = inv_mass[i];
-    [[maybe_unused]] const PairParams* row_params =
-        ctx.pair_table + p.material[i] * ctx.n_materials;
-    for (std::uint32_t k = k0; k < k1; ++k) {
+  // The entries go through two queues with no branch on the reach (which is taken at random,
+  // ~40% of entries being beyond it, and cost more in mispredictions than the test itself):
+  // each entry's slot is written to both, and the count of the one it belongs to moves on.
+  // Within reach: gathered kBatchLanes at a time into the lanes (its kinematics recomputed, the
+  // same arithmetic on the same inputs). Beyond: its history reset if begun, a branch almost
+  // never taken (a contact just ended). Entries keep their order in the first queue, so the
+  // forces are summed as before.
+  std::uint32_t near_k[kBatchLanes], near_i[kBatchLanes];
+  int n_near = 0;
+  constexpr int kFarQueue = 64;
+  std::uint32_t far_k[kFarQueue];
+  int n_far = 0;
+  const auto gather = [&](int lanes) {
+    for (int n = 0; n < lanes; ++n) {
+      const std::uint32_t i = near_i[n], k = near_k[n];
       const std::uint32_t j = list.partner[k];
-      const Vec3 d = space.displacement(xi, x[j]);
-      const double dist2 = d.squaredNorm();
-      const double rsum = ri + r[j];
-      const double reach = rsum + ctx.pair_gap_reach + ctx.bond_reach;
-      double* entry = list.history.at(k);
-      const bool begun = entry[layout.closing] == entry[layout.closing];
-      if (dist2 >= reach * reach) {
-        if (begun) store_history(layout, fresh, entry);
-        continue;
-      }
-      const Vec3 dv = PairSpace::relative_velocity(vi, v[j]);
+      const Vec3 d = space.displacement(x[i], x[j]);
+      const Vec3 dv = PairSpace::relative_velocity(v[i], v[j]);
+      const Vec3& wi = w[i];
       const Vec3& wj = w[j];
-      b.dx[n] = d.x(), b.dy[n] = d.y(), b.dz[n] = d.z(), b.dist2[n] = dist2;
-      b.ri[n] = ri, b.rj[n] = r[j];
+      double* entry = list.history.at(k);
+      b.dx[n] = d.x(), b.dy[n] = d.y(), b.dz[n] = d.z(), b.dist2[n] = d.squaredNorm();
+      b.ri[n] = r[i], b.rj[n] = r[j];
       b.vx[n] = dv.x(), b.vy[n] = dv.y(), b.vz[n] = dv.z();
       b.wix[n] = wi.x(), b.wiy[n] = wi.y(), b.wiz[n] = wi.z();
       b.wjx[n] = wj.x(), b.wjy[n] = wj.y(), b.wjz[n] = wj.z();
-      b.inv_mass[n] = inv_mass_i + inv_mass[j];
+      b.inv_mass[n] = inv_mass[i] + inv_mass[j];
       if constexpr (!kOnePair) {
-        const PairParams& pp = row_params[p.material[j]];
+        const PairParams& pp = ctx.pair_table[p.material[i] * ctx.n_materials + p.material[j]];
         b.k_n[n] = pp.k_n, b.damp_n[n] = pp.damp_n, b.k_t[n] = pp.k_t, b.damp_t[n] = pp.damp_t;
         b.mu_s[n] = pp.mu_s, b.k_r[n] = pp.k_r, b.damp_r[n] = pp.damp_r, b.mu_r[n] = pp.mu_r;
       }
@@ -219,15 +217,44 @@ REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
         b.rz[n] = entry[layout.rolling + 2];
       }
       b.closing[n] = entry[layout.closing];
-      lane_begun[n] = begun;
+      lane_begun[n] = entry[layout.closing] == entry[layout.closing];
       lane_i[n] = i, lane_j[n] = j, lane_entry[n] = entry;
-      if (++n == kBatchLanes) {
-        run(n);
-        n = 0;
+    }
+    run(lanes);
+  };
+  const auto reset_far = [&](int count_far) {
+    for (int f = 0; f < count_far; ++f) {
+      double* entry = list.history.at(far_k[f]);
+      if (entry[layout.closing] == entry[layout.closing]) store_history(layout, fresh, entry);
+    }
+  };
+  for (std::size_t q = 0; q < count; ++q) {
+    const std::uint32_t i = rows[q];
+    const std::uint32_t k0 = list.row_start[i], k1 = list.row_start[i + 1];
+    if (k0 == k1) continue;
+    const Vec3 xi = x[i];
+    const double ri = r[i];
+    for (std::uint32_t k = k0; k < k1; ++k) {
+      const std::uint32_t j = list.partner[k];
+      const double dist2 = space.displacement(xi, x[j]).squaredNorm();
+      const double reach = ri + r[j] + ctx.pair_gap_reach + ctx.bond_reach;
+      const int within = dist2 < reach * reach;
+      near_k[n_near] = k, near_i[n_near] = i;
+      far_k[n_far] = k;
+      n_near += within;
+      n_far += 1 - within;
+      if (n_near == kBatchLanes) {
+        gather(kBatchLanes);
+        n_near = 0;
+      }
+      if (n_far == kFarQueue) {
+        reset_far(kFarQueue);
+        n_far = 0;
       }
     }
   }
-  if (n > 0) run(n);
+  if (n_near > 0) gather(n_near);
+  reset_far(n_far);
   add_row();
   return st;
 }
