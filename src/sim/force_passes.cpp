@@ -222,6 +222,7 @@ REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
     }
     run(lanes);
   };
+  const std::size_t n_entries = list.partner.size();
   const auto reset_far = [&](int count_far) {
     for (int f = 0; f < count_far; ++f) {
       double* entry = list.history.at(far_k[f]);
@@ -235,6 +236,13 @@ REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
     const Vec3 xi = x[i];
     const double ri = r[i];
     for (std::uint32_t k = k0; k < k1; ++k) {
+      {  // the partner's motion 16 entries on, from memory into the cache before it is read
+         // (1e5 grains, whose state outgrows the L2 cache: pairs stage -6%; 2e4 unchanged)
+        const std::uint32_t jp = list.partner[std::min<std::size_t>(k + 16, n_entries - 1)];
+        __builtin_prefetch(x + jp);
+        __builtin_prefetch(v + jp);
+        __builtin_prefetch(w + jp);
+      }
       const std::uint32_t j = list.partner[k];
       const double dist2 = space.displacement(xi, x[j]).squaredNorm();
       const double reach = ri + r[j] + ctx.pair_gap_reach + ctx.bond_reach;
