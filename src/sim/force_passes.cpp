@@ -236,12 +236,14 @@ REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
     const Vec3 xi = x[i];
     const double ri = r[i];
     for (std::uint32_t k = k0; k < k1; ++k) {
-      {  // the partner's motion 16 entries on, from memory into the cache before it is read
-         // (1e5 grains, whose state outgrows the L2 cache: pairs stage -6%; 2e4 unchanged)
+      {  // the partner's motion and the history 16 entries on, from memory into the cache
+         // before they are read (1e5 grains, whose state outgrows the L2 cache: pairs stage -6%
+         // with the motion, -3% more with the history; at 2e4 +1%, within the noise)
         const std::uint32_t jp = list.partner[std::min<std::size_t>(k + 16, n_entries - 1)];
         __builtin_prefetch(x + jp);
         __builtin_prefetch(v + jp);
         __builtin_prefetch(w + jp);
+        __builtin_prefetch(list.history.at(std::min<std::size_t>(k + 16, n_entries - 1)), 1);
       }
       const std::uint32_t j = list.partner[k];
       const double dist2 = space.displacement(xi, x[j]).squaredNorm();
