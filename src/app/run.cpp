@@ -112,7 +112,7 @@ BounceProbe make_bounce(const ProbeSpec& spec, const Scenario& s, const Setup& s
     surface = make_probe(under, s, setup).surface_z;
   }
   return BounceProbe(spec.name, body, spec.quiet_time, std::int64_t(setup.bed_grains), surface,
-                     max_radius);
+                     max_radius, spec.normal);
 }
 
 // A bounce probe's phases as a table, one line each (the quantities of bounce_summary).

@@ -136,6 +136,11 @@ ProbeSpec read_bounce_probe(TableReader& p, const Scenario& s) {
   ps.column_radius = p.number("column_radius", 0.0);
   p.require(ps.column_radius >= 0, "column_radius",
             "must be >= 0 (m); 0 = the body's walls' largest extent");
+  if (p.has("normal")) {
+    ps.normal = p.vec3("normal");
+    p.require(ps.normal.norm() > 0, "normal", "must not be zero");
+    ps.normal.normalize();
+  }
   p.finish();
   return ps;
 }

@@ -95,7 +95,8 @@ struct ProbeSpec {
   double surface_z = 0;
   // bounce (sim/bounce.hpp): body, name, and how long the contact force stays zero before a
   // contact phase ends
-  double quiet_time = 0.1;  // s
+  double quiet_time = 0.1;     // s
+  Vec3 normal = Vec3::Zero();  // the ground's outward normal (unit), zero: against gravity
 };
 
 struct Scenario {

@@ -30,14 +30,19 @@ Vec3 BounceProbe::up(const Simulation& sim) {
   return g.norm() > 0 ? Vec3(-g.normalized()) : Vec3(Vec3::UnitZ());
 }
 
+Vec3 BounceProbe::normal(const Simulation& sim) const {
+  return normal_.squaredNorm() > 0 ? normal_ : up(sim);
+}
+
 BounceProbe::BounceProbe(std::string name, int body, double quiet_time, std::int64_t bed_grains,
-                         double surface_z, double max_bed_radius)
+                         double surface_z, double max_bed_radius, const Vec3& normal)
     : name_(std::move(name)),
       body_(body),
       quiet_time_(quiet_time),
       bed_grains_(bed_grains),
       surface_z_(surface_z),
-      max_bed_radius_(max_bed_radius) {}
+      max_bed_radius_(max_bed_radius),
+      normal_(normal.squaredNorm() > 0 ? Vec3(normal.normalized()) : Vec3::Zero()) {}
 
 // The state after the contact's last step: outgoing motion and energies, the grains' gain and
 // the ejecta (replaced if the contact resumes within the quiet time).
@@ -47,13 +52,13 @@ void BounceProbe::end_phase(const Simulation& sim, Bounce& b) {
   b.velocity_out = rb.velocity(k);
   b.spin_out = rb.spin(k);
   b.energy_out = record_.energy;
-  b.normal_ratio = -b.velocity_out.dot(up(sim)) / b.velocity_in.dot(up(sim));
+  const Vec3 n = normal(sim);
+  b.normal_ratio = -b.velocity_out.dot(n) / b.velocity_in.dot(n);
   b.potential_out = record_.potential;
   double kinetic, potential;
   grain_energy(sim, kinetic, potential);
   b.grain_energy_out = kinetic + potential;
   // grains above the surface by more than a grain, moving away from it
-  const Vec3 n = up(sim);
   const Particles& p = sim.grains;
   const double height = surface_z_ + max_bed_radius_;
   b.ejecta_count = b.ejecta_mass = b.ejecta_mean_speed = b.ejecta_max_speed = 0;

@@ -81,9 +81,12 @@ class BounceProbe {
  public:
   // body: a dynamic body; quiet_time (s): how long the contact force stays zero before a phase
   // ends; bed_grains: grains with ids [0, bed_grains) are the bed's, surface_z (m) its surface
-  // under the body and max_bed_radius (m) its largest radius (no ejecta without bed grains).
+  // under the body and max_bed_radius (m) its largest radius (no ejecta without bed grains);
+  // normal: the ground's outward normal n for the normal eCOR and the ejecta's direction (zero:
+  // against gravity, or +z without gravity; a bed on a slope, gravity tilted against its floor,
+  // takes the floor's normal).
   BounceProbe(std::string name, int body, double quiet_time, std::int64_t bed_grains,
-              double surface_z, double max_bed_radius);
+              double surface_z, double max_bed_radius, const Vec3& normal = Vec3::Zero());
 
   const std::string& name() const { return name_; }
   int body() const { return body_; }
@@ -93,6 +96,8 @@ class BounceProbe {
   void restore(const BounceRecord& r) { record_ = r; }
   // The up direction of a run: against gravity, +z without gravity.
   static Vec3 up(const Simulation& sim);
+  // The probe's n: the normal it was given, else up(sim).
+  Vec3 normal(const Simulation& sim) const;
 
  private:
   void end_phase(const Simulation& sim, Bounce& b);
@@ -102,6 +107,7 @@ class BounceProbe {
   double quiet_time_;
   std::int64_t bed_grains_;
   double surface_z_, max_bed_radius_;
+  Vec3 normal_;  // unit, or zero
   BounceRecord record_;
 };
 

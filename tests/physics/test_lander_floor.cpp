@@ -48,6 +48,12 @@ std::string v3(const Vec3& v) {
   return b;
 }
 
+std::string full(double x) {  // every digit: the rotation must match the slope's normal
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
+}
+
 struct Drop {
   std::string attitude = "flat";
   std::string shape = "box";
@@ -264,6 +270,77 @@ velocity = [0.0, 0.0, -0.1]
   EXPECT_NEAR(b[0].duration(), 50 * dt, 2 * dt);
   EXPECT_GT(b[0].penetration, 0.0);
   EXPECT_EQ(b[0].ejecta_count, 0.0);
+}
+
+// The probe's `normal` on a rigid frictionless slope (a plane tilted by theta about y, normal
+// n = (sin theta, 0, cos theta)), the box's bottom face parallel to it, dropped straight down at
+// v0, no gravity: the impulse is along n through the centre of mass, so the velocity along n
+// is reversed and scaled by eps, the velocity along the slope kept. With n given, ecor_normal is
+// eps; with the default n (+z without gravity) it is the vertical ratio of the same rebound,
+// -v_out.z / v_in.z = eps cos^2 theta - sin^2 theta.
+TEST(BounceProbe, OnASlopeTheNormalRatioIsTakenAlongTheGivenNormal) {
+  const double eps = 0.5, theta = 20.0 * kPi / 180.0, v0 = 0.1;
+  const Vec3 n(std::sin(theta), 0.0, std::cos(theta));
+  const std::string text = R"(
+[simulation]
+duration = 0.02
+gravity = [0.0, 0.0, 0.0]
+[materials.lander]
+preset = "aluminium"
+restitution_normal = 0.5
+friction_static = 0.0
+[timestep]
+dt = 1e-5
+[[walls]]
+name = "slope"
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = )" + v3(n) + R"(
+material = "lander"
+body_contact = true
+[[bodies]]
+name = "mascot"
+preset = "mascot"
+material = "lander"
+rotation_axis = [0.0, 1.0, 0.0]
+rotation_angle = )" + full(theta) +
+                           R"(
+position = )" + v3(0.10003 * n) +
+                           R"(
+velocity = [0.0, 0.0, -0.1]
+)";
+  testing::ScenarioFile f("bounce_slope", text);
+  Scenario s = load_scenario(f, {});
+  regolith::Setup setup = build_setup(s, 1, {});
+  Simulation& sim = *setup.sim;
+  BounceProbe along_n("along_n", 0, 1e-3, 0, 0.0, 0.0, 3.0 * n);  // (normalised by the probe)
+  BounceProbe vertical("vertical", 0, 1e-3, 0, 0.0, 0.0);
+  along_n.observe(sim);
+  vertical.observe(sim);
+  for (int k = 0; k < 2000; ++k) {
+    sim.step();
+    along_n.observe(sim);
+    vertical.observe(sim);
+  }
+  const std::vector<Bounce>& a = along_n.record().bounces;
+  const std::vector<Bounce>& z = vertical.record().bounces;
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(z.size(), 1u);
+  const Vec3 v_in = a[0].velocity_in, v_out = a[0].velocity_out;
+  std::printf(
+      "slope: v_in (%.6f, %.6f, %.6f), v_out (%.6f, %.6f, %.6f) m/s, eCOR_n %.6f along n, "
+      "%.6f along z\n",
+      v_in.x(), v_in.y(), v_in.z(), v_out.x(), v_out.y(), v_out.z(), a[0].normal_ratio,
+      z[0].normal_ratio);
+  EXPECT_NEAR(v_in.z(), -v0, 1e-9);
+  EXPECT_NEAR(a[0].normal_ratio, eps, 0.01 * eps);
+  const double vertical_ratio = eps * std::cos(theta) * std::cos(theta) -
+                                std::sin(theta) * std::sin(theta);  // 0.325 at 20 degrees
+  EXPECT_NEAR(z[0].normal_ratio, vertical_ratio, 0.01 * vertical_ratio);
+  // frictionless: the velocity along the slope is kept
+  const Vec3 along = v_in - v_in.dot(n) * n, along_out = v_out - v_out.dot(n) * n;
+  EXPECT_NEAR((along_out - along).norm(), 0.0, 1e-6 * v0);
+  EXPECT_NEAR(a[0].spin_out.norm(), 0.0, 1e-6);
 }
 
 }  // namespace
