@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim/contact_energy.hpp"
 #include "sim/recorders.hpp"
 #include "sim/simulation.hpp"
 
@@ -58,6 +59,7 @@ void BounceProbe::end_phase(const Simulation& sim, Bounce& b) {
   double kinetic, potential;
   grain_energy(sim, kinetic, potential);
   b.grain_energy_out = kinetic + potential;
+  b.elastic_out = grain_contact_elastic_energy(sim);
   // grains above the surface by more than a grain, moving away from it
   const Particles& p = sim.grains;
   const double height = surface_z_ + max_bed_radius_;
@@ -102,12 +104,14 @@ void BounceProbe::observe(const Simulation& sim) {
       double kinetic, pot;
       grain_energy(sim, kinetic, pot);
       b.grain_energy_in = kinetic + pot;
+      b.elastic_in = grain_contact_elastic_energy(sim);
       r.bounces.push_back(b);
       r.in_contact = true;
     }
     Bounce& b = r.bounces.back();
     if (!std::isnan(b.leave_time)) {  // open again: it had ended within the quiet time
       b.leave_time = b.energy_out = b.potential_out = b.grain_energy_out = Bounce::kNaN;
+      b.elastic_out = Bounce::kNaN;
       b.normal_ratio = Bounce::kNaN;
       b.velocity_out = b.spin_out = Vec3::Constant(Bounce::kNaN);
       b.ejecta_count = b.ejecta_mass = b.ejecta_mean_speed = b.ejecta_max_speed = 0;
@@ -136,7 +140,7 @@ void BounceProbe::observe(const Simulation& sim) {
 
 void BounceRecord::serialize(StateArchive& ar) {
   std::vector<double> touch, leave, e_in, e_out, p_in, p_out, peak, low, pen, work, g_in, g_out,
-      count, mass, mean, max, ratio;
+      count, mass, mean, max, ratio, el_in, el_out;
   std::vector<Vec3> v_in, w_in, v_out, w_out;
   if (!ar.reading())
     for (const Bounce& b : bounces) {
@@ -157,6 +161,8 @@ void BounceRecord::serialize(StateArchive& ar) {
       work.push_back(b.work_on_ground);
       g_in.push_back(b.grain_energy_in);
       g_out.push_back(b.grain_energy_out);
+      el_in.push_back(b.elastic_in);
+      el_out.push_back(b.elastic_out);
       count.push_back(b.ejecta_count);
       mass.push_back(b.ejecta_mass);
       mean.push_back(b.ejecta_mean_speed);
@@ -179,6 +185,11 @@ void BounceRecord::serialize(StateArchive& ar) {
   ar.field("work_on_ground", work, "J");
   ar.field("grain_energy_in", g_in, "J");
   ar.field("grain_energy_out", g_out, "J");
+  // (checkpoints written before the elastic energy was counted have no such fields)
+  if (!ar.reading() || ar.has("elastic_energy_in")) {
+    ar.field("elastic_energy_in", el_in, "J");
+    ar.field("elastic_energy_out", el_out, "J");
+  }
   ar.field("ejecta_count", count, "1");
   ar.field("ejecta_mass", mass, "kg");
   ar.field("ejecta_mean_speed", mean, "m/s");
@@ -216,6 +227,9 @@ void BounceRecord::serialize(StateArchive& ar) {
     b.work_on_ground = work[i];
     b.grain_energy_in = g_in[i];
     b.grain_energy_out = g_out[i];
+    const bool elastic = el_in.size() == bounces.size() && el_out.size() == bounces.size();
+    b.elastic_in = elastic ? el_in[i] : Bounce::kNaN;
+    b.elastic_out = elastic ? el_out[i] : Bounce::kNaN;
     b.ejecta_count = count[i];
     b.ejecta_mass = mass[i];
     b.ejecta_mean_speed = mean[i];

@@ -18,8 +18,9 @@
 //  - energy: the body's loss (kinetic + potential, in - out) and the work it did on the ground,
 //    the integral of -(F . v + T . w) over the phase from its contact force and torque (the two
 //    agree to the integration's accuracy when nothing else acts on the body); the grains' gain in
-//    kinetic and potential energy; the rest of the work was dissipated in the contacts or is held
-//    in their springs;
+//    kinetic and potential energy, and in the elastic energy their contacts hold
+//    (sim/contact_energy.hpp); the rest of the work was dissipated (or is held by grain-wall
+//    contacts, not counted);
 //  - ejecta at the end of the phase: bed grains whose centre is above the bed surface under the
 //    body's first touch by more than the largest bed radius and that move away from it (v.n > 0):
 //    their count, mass and mean and largest speed.
@@ -54,14 +55,19 @@ struct Bounce {
   double penetration = 0;                         // m, below it, the deepest so far
   double work_on_ground = 0;                      // J, -int (F.v + T.w) dt so far
   double grain_energy_in = 0, grain_energy_out = kNaN;  // J, grains' kinetic + potential
-  double ejecta_count = 0, ejecta_mass = 0;             // 1, kg
-  double ejecta_mean_speed = 0, ejecta_max_speed = 0;   // m/s
+  // J, held by the grain-grain contacts' springs (sim/contact_energy.hpp; NaN where not counted)
+  double elastic_in = 0, elastic_out = kNaN;
+  double ejecta_count = 0, ejecta_mass = 0;            // 1, kg
+  double ejecta_mean_speed = 0, ejecta_max_speed = 0;  // m/s
 
   double duration() const { return leave_time - touch_time; }
   double speed_ratio() const { return velocity_out.norm() / velocity_in.norm(); }
   double energy_ratio() const { return std::sqrt(energy_out / energy_in); }
   double body_energy_loss() const { return energy_in + potential_in - energy_out - potential_out; }
   double grain_energy_gain() const { return grain_energy_out - grain_energy_in; }
+  double elastic_energy_gain() const { return elastic_out - elastic_in; }
+  // the work on the ground that the grains neither carry away nor hold in their contacts
+  double dissipated() const { return work_on_ground - grain_energy_gain() - elastic_energy_gain(); }
 };
 
 // What the probe has seen so far: its phases, and the state between steps.

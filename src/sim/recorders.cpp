@@ -339,6 +339,15 @@ std::vector<Recorder> make_registry() {
              "work_on_ground - grain_energy_gain: dissipated in the contacts or held in their "
              "springs",
              [](const Bounce& b) -> Sampled { return b.work_on_ground - b.grain_energy_gain(); }),
+      bounce("elastic_energy_gain", "J", kScalar,
+             "elastic energy the grain-grain contacts hold after the contact less at first "
+             "touch (1/2 k x^2 of the Hooke, tangential and sds rolling springs; NaN for other "
+             "laws)",
+             [](const Bounce& b) -> Sampled { return b.elastic_energy_gain(); }),
+      bounce("dissipated", "J", kScalar,
+             "work_on_ground - grain_energy_gain - elastic_energy_gain: dissipated by the "
+             "contacts (or held by grain-wall contacts, not counted)",
+             [](const Bounce& b) -> Sampled { return b.dissipated(); }),
       bounce("peak_force", "N", kScalar, "largest magnitude of the contact force on the body",
              [](const Bounce& b) -> Sampled { return b.peak_force; }),
       bounce("penetration", "m", kScalar,
