@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 
@@ -134,6 +136,8 @@ void Simulation::attach_floors() {
 }
 
 void Simulation::initialize() {
+  grain_radius_max_ = 0;
+  for (double r : grains.radius) grain_radius_max_ = std::max(grain_radius_max_, r);
   move_walls();
   grains.wrap_into(settings_.box);
   neighbours_.rebuild(grains, ctx_.threads);
@@ -184,6 +188,7 @@ void Simulation::step() {
   }
   time_ += dt;
   ++step_index_;
+  if (bodies_) check_bodies_in_box();  // the bodies' new poses, at the step's end time
   stage(Stage::kWalls, [&] { move_walls(); });
   stage(Stage::kLists, [&] {
     update_lists(motion.max_displacement);
@@ -200,8 +205,8 @@ void Simulation::step() {
     std::ostringstream m;
     m << "unstable at t = " << time_ << " s (step " << step_index_ << "): maximum overlap is "
       << diag_.max_overlap_ratio * 100 << "% of a grain radius (bound "
-      << settings_.max_overlap_ratio * 100
-      << "%). The time step is too large for the stiffness or k_n too small for the speeds.";
+      << settings_.max_overlap_ratio * 100 << "%" << deepest_overlap()
+      << "). The time step is too large for the stiffness or k_n too small for the speeds.";
     throw InstabilityError(m.str());
   }
   governor_.after_step(std::chrono::duration<double>(Profile::Clock::now() - start).count());
@@ -342,6 +347,97 @@ void Simulation::move_walls() {
               bodies_->spin(b));
     }
   }
+}
+
+void Simulation::check_bodies_in_box() {
+  const PeriodicBox& box = settings_.box;
+  if (!box.any() || grains.size() == 0) return;
+  for (std::size_t b = 0; b < bodies_->size(); ++b) {
+    const Vec3 c = bodies_->com(b);
+    // the walls reach body_reach_ from the centre of mass; a grain touches them from a radius
+    // farther
+    const double reach = body_reach_[b] + grain_radius_max_;
+    int axis = -1;
+    for (int a = 0; a < 3 && axis < 0; ++a)
+      if (box.periodic[a] && (c[a] - reach < box.lo[a] || c[a] + reach > box.hi[a])) axis = a;
+    if (axis < 0) continue;
+    // across a face, but harmless while the body is clear of every grain (its bounding sphere
+    // farther from the grains' bounding box than the skin and a grain diameter)
+    Eigen::AlignedBox3d grain_box;
+    for (std::size_t i = 0; i < grains.size(); ++i) {
+      grain_box.extend(Vec3(grains.position[i] - Vec3::Constant(grains.radius[i])));
+      grain_box.extend(Vec3(grains.position[i] + Vec3::Constant(grains.radius[i])));
+    }
+    if (grain_box.exteriorDistance(c) - body_reach_[b] > settings_.skin + 2 * grain_radius_max_)
+      continue;
+    const char* name = "xyz";
+    const bool high = c[axis] + reach > box.hi[axis];
+    std::ostringstream m;
+    m.precision(6);
+    m << "stopped at t = " << time_ << " s (step " << step_index_ << "): body '"
+      << bodies_->spec(b).name << "' reaches across the periodic box's face " << name[axis] << " = "
+      << (high ? box.hi[axis] : box.lo[axis]) << " m (its walls reach " << body_reach_[b]
+      << " m from its centre of mass at " << name[axis] << " = " << c[axis]
+      << " m, and a grain touches them from " << grain_radius_max_
+      << " m farther). Walls, meshes and bodies are not imaged across periodic faces "
+         "(docs/scenarios.md, [periodic]): a grain coming back through the opposite face could "
+         "land inside the body. Make the patch larger ([periodic] and the bed's region) or the "
+         "run shorter.";
+    throw InstabilityError(m.str());
+  }
+}
+
+std::string Simulation::deepest_overlap() const {
+  const Particles& p = grains;
+  double best = 0;
+  std::ostringstream m;
+  m.precision(6);
+  const auto grain = [&](std::size_t i) {
+    std::ostringstream g;
+    g.precision(6);
+    g << "grain id " << p.id[i] << " (radius " << p.radius[i] << " m at (" << p.position[i].x()
+      << ", " << p.position[i].y() << ", " << p.position[i].z() << ") m, " << p.velocity[i].norm()
+      << " m/s)";
+    return g.str();
+  };
+  const NeighbourList& nl = neighbours_;
+  for (std::size_t i = 0; i + 1 < nl.row_start.size(); ++i)
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+      const std::uint32_t j = nl.partner[k];
+      const double d = nl.space().displacement(p.position[i], p.position[j]).norm();
+      const double ratio = (p.radius[i] + p.radius[j] - d) / std::min(p.radius[i], p.radius[j]);
+      if (ratio <= best) continue;
+      best = ratio;
+      m.str("");
+      m << "; the deepest: " << grain(i) << " and " << grain(j) << ", centres " << d << " m apart";
+    }
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const Wall& wall = walls[w];
+    const auto note = [&](std::size_t i, double distance) {
+      const double ratio = (p.radius[i] - distance) / p.radius[i];
+      if (ratio <= best) return;
+      best = ratio;
+      m.str("");
+      m << "; the deepest: " << grain(i) << " against wall '" << wall.name << "', its centre "
+        << distance << " m from the surface";
+    };
+    if (wall.shape == WallShape::kMesh) {
+      if (w >= mesh_lists_.size() || !wall.mesh) continue;
+      const MeshContactList& l = mesh_lists_[w];
+      const Mat3 to_local = wall.frame.transpose();
+      for (std::size_t k = 0; k < l.grain.size(); ++k) {
+        const std::uint32_t i = l.grain[k];
+        MeshContactPoint mc[kMaxMeshContacts];
+        const int count = mesh_contacts(
+            *wall.mesh, to_local * (p.position[i] - wall.origin), p.radius[i] + settings_.skin,
+            l.cand.data() + l.cand_start[k], l.cand_start[k + 1] - l.cand_start[k], mc);
+        for (int c = 0; c < count; ++c) note(i, mc[c].distance);
+      }
+    } else if (w < wall_lists_.size()) {
+      for (std::uint32_t i : wall_lists_[w].grain) note(i, wall.closest(p.position[i]).distance);
+    }
+  }
+  return m.str();
 }
 
 // Each list on its own trigger (the Verlet skin criterion): the neighbour list once a grain may
@@ -663,6 +759,8 @@ void Simulation::restore(const CheckpointState& s) {
                      " grains, the scenario " + std::to_string(grains.size()));
   grains = s.particles;  // in the checkpoint's slot order
   index_ids();
+  grain_radius_max_ = 0;
+  for (double r : grains.radius) grain_radius_max_ = std::max(grain_radius_max_, r);
   time_ = s.time;
   last_grain_speed_ = s.last_grain_speed;
   step_index_ = s.step;

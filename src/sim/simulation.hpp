@@ -164,6 +164,14 @@ class Simulation {
   void kick(double half_dt);
   void move_walls();
   void update_lists(double max_displacement);
+  // "; the deepest: ..." naming the grains (ids, positions, speeds) or the grain and wall of the
+  // largest overlap ratio in the lists, for the instability message (a scan of every list,
+  // once, when a run stops); empty if none is found.
+  std::string deepest_overlap() const;
+  // Stops the run (InstabilityError) when a body's walls reach across a face of the periodic
+  // box while grains may touch them: walls are not imaged, so a grain coming back through the
+  // opposite face could land inside the body.
+  void check_bodies_in_box();
   void pair_contacts();
   void wall_contacts(bool meshes);
   void sum_body_forces();
@@ -210,6 +218,7 @@ class Simulation {
   Eigen::AlignedBox3d grain_box_;  // the grains' extent (radii included), while they wait
   bool grain_box_valid_ = false;
   double grain_r_max_ = 0;               // m, the largest grain radius, with grain_box_
+  double grain_radius_max_ = 0;          // m, the largest grain radius (initialize)
   std::vector<std::uint32_t> id_order_;  // (n) slots by ascending id
   StepDiagnostics diag_;
   Profile profile_;
