@@ -35,7 +35,7 @@ regolith_input_error(grain_inside_mesh "grain_inside_mesh\\.toml: key 'grains': 
 
 # Exit code 3: the run went unstable. The message gives the time, the overlap and the checkpoint
 # kept (the scenario's file is named in the run's first line), and the checkpoint must exist.
-regolith_bad_input(unstable_run 3 "scenario 'unstable' \\(.*bad/unstable\\.toml\\).*unstable at t = .*maximum overlap .*last good checkpoint is kept: .*out_unstable/unstable_checkpoint\\.h5" run ${B}/unstable.toml --out ${CMAKE_CURRENT_BINARY_DIR}/out_unstable)
+regolith_bad_input(unstable_run 3 "scenario 'unstable' \\(.*bad/unstable\\.toml\\).*unstable at t = .*maximum overlap is 10\\.9306% of a grain radius \\(bound 10%; the deepest: grain id 0 .* and grain id 1 .*, centres 0\\.00189069 m apart\\).*last good checkpoint is kept: .*out_unstable/unstable_checkpoint\\.h5" run ${B}/unstable.toml --out ${CMAKE_CURRENT_BINARY_DIR}/out_unstable)
 set_tests_properties(cli.unstable_run PROPERTIES ENVIRONMENT "EXPECT_RC=3;EXPECT_FILE=${CMAKE_CURRENT_BINARY_DIR}/out_unstable/unstable_checkpoint.h5")
 
 # More bad input, each one key broken with --set (or in a file of bad/): not-a-number and
