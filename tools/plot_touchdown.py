@@ -3,7 +3,7 @@
 into a bed; `[[probes]] type = "touchdown"`) as the figures of thesis Sec. 3.5, and print its
 summary.
 
-    plot_touchdown.py RUN.h5 [RUN.h5 ...] [--probe NAME] [--out-dir DIR]
+    plot_touchdown.py RUN.h5 [RUN.h5 ...] [--probe NAME] [--out-dir DIR] [--label NAME ...]
 
 For each run file it writes, beside it (or in DIR):
   STEM_spring.png        Fig. 3.11: head-spacecraft displacement (the spring's compression, cm)
@@ -254,12 +254,15 @@ def figure_ground_force(run):
     return fig
 
 
-def figure_speed(runs):
+def figure_speed(runs, labels=None):
     """Thesis Fig. 3.17: the spacecraft's vertical speed, one curve per run, labelled by the
-    bed's friction; the summary's sample at speed_time marked."""
+    bed's friction (and by `labels`, one per run, if given); the summary's sample at
+    speed_time marked."""
     fig, ax = plt.subplots(figsize=(8, 4.5))
-    for run in runs:
+    for k, run in enumerate(runs):
         label = run.friction() or run.stem()
+        if labels:
+            label = f"{labels[k]}: {label}" if run.friction() else labels[k]
         line, = ax.plot(run.time, 100 * run.spacecraft_velocity[:, 2], label=label)
         t, v = run.summary_value("spacecraft_vertical_speed_time"), \
             run.summary_value("spacecraft_vertical_speed")
@@ -317,7 +320,13 @@ def main(argv=None):
                         help="the touchdown probe to plot (default: the first)")
     parser.add_argument("--out-dir", metavar="DIR",
                         help="where to write the figures (default: beside each run file)")
+    parser.add_argument("--label", metavar="NAME", action="append",
+                        help="a run's name in the speed figure's legend, once per run in their "
+                             "order (default: the bed friction alone)")
     args = parser.parse_args(argv)
+    labels = args.label
+    if labels and len(labels) != len(args.runs):
+        parser.error(f"--label given {len(labels)} time(s) for {len(args.runs)} run(s)")
     runs = [Run(p, args.probe) for p in args.runs]
     if args.out_dir:
         os.makedirs(args.out_dir, exist_ok=True)
@@ -340,7 +349,7 @@ def main(argv=None):
         save(figure_ground_force(run), run, "ground_force")
         for name, sensor in run.sensors.items():
             save(figure_imu(run, name, sensor), run, f"imu_{name}")
-    save(figure_speed(runs), runs[0], "spacecraft_speed")
+    save(figure_speed(runs, labels), runs[0], "spacecraft_speed")
     return 0
 
 
