@@ -110,6 +110,14 @@ def main():
     check(np.array_equal(ax.lines[0].get_ydata(), 100 * vz) and
           ax.get_ylabel() == "spacecraft vertical speed [cm/s]",
           "Fig. 3.17 draws the spacecraft's vertical speed in cm/s")
+    fig = plot_touchdown.figure_speed([a, b], ["full", "quick"])
+    labels = fig.axes[0].get_legend_handles_labels()[1]
+    check(labels == ["full: \u03bc_s = 0.41, \u03bc_r = 0.1", "quick: \u03bc_s = 0.8, \u03bc_r = 0.1"],
+          f"--label names the runs in Fig. 3.17, before their friction: {labels}")
+    r = subprocess.run(["/usr/bin/python3", tool, h5a, h5b, "--label", "one", "--out-dir",
+                        figures], capture_output=True, text=True)
+    check(r.returncode == 2 and "--label given 1 time(s) for 2 run(s)" in r.stderr,
+          f"one --label for two runs is refused (exit {r.returncode}: {r.stderr.strip()[-120:]})")
 
     if failures:
         print(f"{len(failures)} check(s) failed")
