@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <sstream>
 
@@ -38,6 +36,7 @@ Simulation::Simulation(Particles g, std::vector<Wall> w, std::vector<Material> m
     if (p.models.cohesion != CohesionModel::kNone)
       max_range = std::max(max_range, p.cohesion_range);
   for (double r : grains.radius) max_radius = std::max(max_radius, r);
+  grain_r_max_ = max_radius;
   bond_reach_ = max_range * max_radius;
   pair_pass_ = pair_pass_for(pair_table_);
   wall_pass_ = wall_pass_for(pair_table_);
@@ -136,8 +135,6 @@ void Simulation::attach_floors() {
 }
 
 void Simulation::initialize() {
-  grain_radius_max_ = 0;
-  for (double r : grains.radius) grain_radius_max_ = std::max(grain_radius_max_, r);
   move_walls();
   grains.wrap_into(settings_.box);
   neighbours_.rebuild(grains, ctx_.threads);
@@ -194,6 +191,7 @@ void Simulation::step() {
     update_lists(motion.max_displacement);
     if (settings_.resort_every > 0 && step_index_ % settings_.resort_every == 0) resort();
   });
+  grain_box_valid_ = false;  // (a list rebuild may have wrapped grains across periodic faces)
   ctx_.pair_gap_reach = motion.max_speed * dt;  // two grains close at most at twice the speed
   stage(Stage::kPairs, [&] { pair_contacts(); });
   stage(Stage::kWallContacts, [&] { wall_contacts(false); });
@@ -229,21 +227,22 @@ bool Simulation::ballistic_clear() {
   if (!(last_grain_speed_ < settings_.ballistic_grain_speed)) return false;
   for (const Wall& w : walls)
     if (w.body < 0 && w.motion.kind != MotionKind::kFixed) return false;
-  double r_max = 0;
+  for (std::size_t b = 0; b < bodies_->size(); ++b)
+    if (!body_clear_of_grains(b)) return false;
+  return true;
+}
+
+bool Simulation::body_clear_of_grains(std::size_t b) {
   if (!grain_box_valid_) {
     grain_box_.setEmpty();
     for (std::size_t i = 0; i < grains.size(); ++i) {
       grain_box_.extend(Vec3(grains.position[i] - Vec3::Constant(grains.radius[i])));
       grain_box_.extend(Vec3(grains.position[i] + Vec3::Constant(grains.radius[i])));
-      r_max = std::max(r_max, grains.radius[i]);
     }
     grain_box_valid_ = true;
-    grain_r_max_ = r_max;
   }
-  const double margin = settings_.skin + 2 * grain_r_max_;
-  for (std::size_t b = 0; b < bodies_->size(); ++b)
-    if (!(grain_box_.exteriorDistance(bodies_->com(b)) - body_reach_[b] > margin)) return false;
-  return true;
+  return grain_box_.exteriorDistance(bodies_->com(b)) - body_reach_[b] >
+         settings_.skin + 2 * grain_r_max_;
 }
 
 // One step of the bodies alone (the ballistic skip): their leapfrog with the forces of
@@ -356,20 +355,13 @@ void Simulation::check_bodies_in_box() {
     const Vec3 c = bodies_->com(b);
     // the walls reach body_reach_ from the centre of mass; a grain touches them from a radius
     // farther
-    const double reach = body_reach_[b] + grain_radius_max_;
+    const double reach = body_reach_[b] + grain_r_max_;
     int axis = -1;
     for (int a = 0; a < 3 && axis < 0; ++a)
       if (box.periodic[a] && (c[a] - reach < box.lo[a] || c[a] + reach > box.hi[a])) axis = a;
     if (axis < 0) continue;
-    // across a face, but harmless while the body is clear of every grain (its bounding sphere
-    // farther from the grains' bounding box than the skin and a grain diameter)
-    Eigen::AlignedBox3d grain_box;
-    for (std::size_t i = 0; i < grains.size(); ++i) {
-      grain_box.extend(Vec3(grains.position[i] - Vec3::Constant(grains.radius[i])));
-      grain_box.extend(Vec3(grains.position[i] + Vec3::Constant(grains.radius[i])));
-    }
-    if (grain_box.exteriorDistance(c) - body_reach_[b] > settings_.skin + 2 * grain_radius_max_)
-      continue;
+    // across a face, but harmless while the body is clear of every grain
+    if (body_clear_of_grains(b)) continue;
     const char* name = "xyz";
     const bool high = c[axis] + reach > box.hi[axis];
     std::ostringstream m;
@@ -378,7 +370,7 @@ void Simulation::check_bodies_in_box() {
       << bodies_->spec(b).name << "' reaches across the periodic box's face " << name[axis] << " = "
       << (high ? box.hi[axis] : box.lo[axis]) << " m (its walls reach " << body_reach_[b]
       << " m from its centre of mass at " << name[axis] << " = " << c[axis]
-      << " m, and a grain touches them from " << grain_radius_max_
+      << " m, and a grain touches them from " << grain_r_max_
       << " m farther). Walls, meshes and bodies are not imaged across periodic faces "
          "(docs/scenarios.md, [periodic]): a grain coming back through the opposite face could "
          "land inside the body. Make the patch larger ([periodic] and the bed's region) or the "
@@ -759,8 +751,7 @@ void Simulation::restore(const CheckpointState& s) {
                      " grains, the scenario " + std::to_string(grains.size()));
   grains = s.particles;  // in the checkpoint's slot order
   index_ids();
-  grain_radius_max_ = 0;
-  for (double r : grains.radius) grain_radius_max_ = std::max(grain_radius_max_, r);
+  grain_r_max_ = grains.size() ? *std::max_element(grains.radius.begin(), grains.radius.end()) : 0;
   time_ = s.time;
   last_grain_speed_ = s.last_grain_speed;
   step_index_ = s.step;

@@ -172,6 +172,9 @@ class Simulation {
   // box while grains may touch them: walls are not imaged, so a grain coming back through the
   // opposite face could land inside the body.
   void check_bodies_in_box();
+  // Whether body b's bounding sphere is farther from the grains' bounding box (grain_box_,
+  // computed here when not valid) than the skin and a grain diameter: no grain can touch it.
+  bool body_clear_of_grains(std::size_t b);
   void pair_contacts();
   void wall_contacts(bool meshes);
   void sum_body_forces();
@@ -217,8 +220,7 @@ class Simulation {
   double last_grain_speed_ = std::numeric_limits<double>::infinity();
   Eigen::AlignedBox3d grain_box_;  // the grains' extent (radii included), while they wait
   bool grain_box_valid_ = false;
-  double grain_r_max_ = 0;               // m, the largest grain radius, with grain_box_
-  double grain_radius_max_ = 0;          // m, the largest grain radius (initialize)
+  double grain_r_max_ = 0;               // m, the largest grain radius (radii are constant)
   std::vector<std::uint32_t> id_order_;  // (n) slots by ascending id
   StepDiagnostics diag_;
   Profile profile_;
