@@ -102,6 +102,11 @@ inline void load_history(const HistoryLayout& l, const double* e, ContactHistory
   if (l.twisting >= 0) h.twisting_spring = e[l.twisting];
   if (l.closing >= 0) h.closing_speed = e[l.closing];
 }
+// Whether the entry at `e` is that of a contact begun (ContactHistory::begun of the loaded
+// entry), read from its closing speed alone.
+inline bool history_begun(const HistoryLayout& l, const double* e) {
+  return l.closing >= 0 && e[l.closing] == e[l.closing];  // false for NaN
+}
 inline void store_history(const HistoryLayout& l, const ContactHistory& h, double* e) {
   for (int d = 0; d < 3 && l.tangential >= 0; ++d) e[l.tangential + d] = h.tangential_spring[d];
   for (int d = 0; d < 3 && l.rolling >= 0; ++d) e[l.rolling + d] = h.rolling_spring[d];

@@ -29,8 +29,7 @@ double grain_contact_elastic_energy(const Simulation& sim) {
                        list.space().displacement(p.position[i], p.position[j]).norm();
       if (x > 0) energy += 0.5 * pp.k_n * x * x;
       const double* entry = list.history.at(k);
-      const bool begun = layout.closing >= 0 && entry[layout.closing] == entry[layout.closing];
-      if (!begun) continue;
+      if (!history_begun(layout, entry)) continue;
       if (layout.tangential >= 0 && pp.models.tangential == TangentialModel::kLinearHistory) {
         const double* s = entry + layout.tangential;
         energy += 0.5 * pp.k_t * (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);

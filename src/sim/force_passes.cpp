@@ -68,7 +68,7 @@ REGOLITH_FLATTEN PassStats pair_rows(Particles& p, NeighbourList& list, const Pa
       double* entry = list.history.at(k);
       if (dist2 >= reach * reach) {
         // (an entry never touched is all default)
-        if (entry[layout.closing] == entry[layout.closing]) store_history(layout, fresh, entry);
+        if (history_begun(layout, entry)) store_history(layout, fresh, entry);
         continue;
       }
       const double dist = std::sqrt(dist2);
@@ -217,7 +217,7 @@ REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
         b.rz[n] = entry[layout.rolling + 2];
       }
       b.closing[n] = entry[layout.closing];
-      lane_begun[n] = entry[layout.closing] == entry[layout.closing];
+      lane_begun[n] = history_begun(layout, entry);
       lane_i[n] = i, lane_j[n] = j, lane_entry[n] = entry;
     }
     run(lanes);
@@ -226,7 +226,7 @@ REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
   const auto reset_far = [&](int count_far) {
     for (int f = 0; f < count_far; ++f) {
       double* entry = list.history.at(far_k[f]);
-      if (entry[layout.closing] == entry[layout.closing]) store_history(layout, fresh, entry);
+      if (history_begun(layout, entry)) store_history(layout, fresh, entry);
     }
   };
   for (std::size_t q = 0; q < count; ++q) {
@@ -239,11 +239,12 @@ REGOLITH_FLATTEN PassStats pair_rows_batched(Particles& p, NeighbourList& list,
       {  // the partner's motion and the history 16 entries on, from memory into the cache
          // before they are read (1e5 grains, whose state outgrows the L2 cache: pairs stage -6%
          // with the motion, -3% more with the history; at 2e4 +1%, within the noise)
-        const std::uint32_t jp = list.partner[std::min<std::size_t>(k + 16, n_entries - 1)];
+        const std::size_t ahead = std::min<std::size_t>(k + 16, n_entries - 1);
+        const std::uint32_t jp = list.partner[ahead];
         __builtin_prefetch(x + jp);
         __builtin_prefetch(v + jp);
         __builtin_prefetch(w + jp);
-        __builtin_prefetch(list.history.at(std::min<std::size_t>(k + 16, n_entries - 1)), 1);
+        __builtin_prefetch(list.history.at(ahead), 1);
       }
       const std::uint32_t j = list.partner[k];
       const double dist2 = space.displacement(xi, x[j]).squaredNorm();
