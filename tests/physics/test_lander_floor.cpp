@@ -212,15 +212,15 @@ TEST(LanderFloor, SlidingEdgeImpactSpinsAsRigidBodyImpactTheory) {
 namespace regolith {
 namespace {
 
-// The bounce probe on the rigid floor: one flat, frictionless drop is one contact phase whose
-// eCOR three ways is the restitution (a flat impact: no spin, the speed all normal), whose work
-// on the floor is the body's energy loss, and which lasts the contact's 50 steps.
-TEST(BounceProbe, FlatDropOnTheFloorIsOnePhaseAtTheRestitution) {
-  const double eps = 0.5, dt = 1e-5, vn = 0.1;
-  const std::string text = R"(
+// The bounce probes' drops: MASCOT, frictionless at eps = 0.5, moving down at 0.1 m/s over the
+// rigid plane through the origin with outward normal n, under `gravity`; `pose` places it
+// (position and orientation keys of its [[bodies]] entry).
+std::string drop_over_plane(const Vec3& gravity, const Vec3& n, const std::string& pose) {
+  return R"(
 [simulation]
 duration = 0.02
-gravity = [0.0, 0.0, -1.5e-4]
+gravity = )" +
+         v3(gravity) + R"(
 [materials.lander]
 preset = "aluminium"
 restitution_normal = 0.5
@@ -228,20 +228,31 @@ friction_static = 0.0
 [timestep]
 dt = 1e-5
 [[walls]]
-name = "floor"
+name = "plane"
 type = "plane"
 point = [0.0, 0.0, 0.0]
+normal = )" +
+         v3(n) + R"(
 material = "lander"
 body_contact = true
 [[bodies]]
 name = "mascot"
 preset = "mascot"
 material = "lander"
-attitude = "flat"
-position = [0.0, 0.0, 0.10003]
+)" + pose +
+         R"(
 velocity = [0.0, 0.0, -0.1]
 )";
-  testing::ScenarioFile f("bounce_probe", text);
+}
+
+// The bounce probe on the rigid floor: one flat, frictionless drop is one contact phase whose
+// eCOR three ways is the restitution (a flat impact: no spin, the speed all normal), whose work
+// on the floor is the body's energy loss, and which lasts the contact's 50 steps.
+TEST(BounceProbe, FlatDropOnTheFloorIsOnePhaseAtTheRestitution) {
+  const double eps = 0.5, dt = 1e-5, vn = 0.1;
+  testing::ScenarioFile f("bounce_probe",
+                          drop_over_plane(Vec3(0, 0, -1.5e-4), Vec3::UnitZ(),
+                                          "attitude = \"flat\"\nposition = [0.0, 0.0, 0.10003]"));
   Scenario s = load_scenario(f, {});
   regolith::Setup setup = build_setup(s, 1, {});
   Simulation& sim = *setup.sim;
@@ -281,35 +292,10 @@ velocity = [0.0, 0.0, -0.1]
 TEST(BounceProbe, OnASlopeTheNormalRatioIsTakenAlongTheGivenNormal) {
   const double eps = 0.5, theta = 20.0 * kPi / 180.0, v0 = 0.1;
   const Vec3 n(std::sin(theta), 0.0, std::cos(theta));
-  const std::string text = R"(
-[simulation]
-duration = 0.02
-gravity = [0.0, 0.0, 0.0]
-[materials.lander]
-preset = "aluminium"
-restitution_normal = 0.5
-friction_static = 0.0
-[timestep]
-dt = 1e-5
-[[walls]]
-name = "slope"
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = )" + v3(n) + R"(
-material = "lander"
-body_contact = true
-[[bodies]]
-name = "mascot"
-preset = "mascot"
-material = "lander"
-rotation_axis = [0.0, 1.0, 0.0]
-rotation_angle = )" + full(theta) +
-                           R"(
-position = )" + v3(0.10003 * n) +
-                           R"(
-velocity = [0.0, 0.0, -0.1]
-)";
-  testing::ScenarioFile f("bounce_slope", text);
+  testing::ScenarioFile f("bounce_slope",
+                          drop_over_plane(Vec3::Zero(), n,
+                                          "rotation_axis = [0.0, 1.0, 0.0]\nrotation_angle = " +
+                                              full(theta) + "\nposition = " + v3(0.10003 * n)));
   Scenario s = load_scenario(f, {});
   regolith::Setup setup = build_setup(s, 1, {});
   Simulation& sim = *setup.sim;
