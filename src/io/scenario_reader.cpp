@@ -1360,6 +1360,7 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
       s.box.lo[a] = b[0];
       s.box.hi[a] = b[1];
     }
+    if (t.has("follow")) t.string("follow");  // (a body's name: resolved once bodies are read)
     t.finish();
     t.require(s.box.any(), "x", "[periodic] needs at least one of x, y, z = [lo, hi] (m)");
   }
@@ -1508,6 +1509,10 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
         throw InputError(file, "joints." + std::to_string(s.joints.size() - 1) + ".name",
                          s.joints.back().name,
                          "another joint has this name; joint names label the output");
+  }
+  if (top.has_table("periodic")) {  // [periodic] follow, now that the bodies are known
+    TableReader t = top.table("periodic");
+    if (t.has("follow")) s.follow = read_dynamic_body(t, s, "follow");
   }
   for (TableReader t : top.tables("thrusters"))
     s.thrusters.push_back(read_thruster(t, s.thrusters.size(), s));
@@ -1722,7 +1727,11 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
     }
     if (const toml::node* n = root.at_path("simulation.gravity").node())
       inputs.insert("gravity", *n);
-    if (const toml::node* n = root.get("periodic")) inputs.insert("periodic", *n);
+    if (const toml::table* n = root["periodic"].as_table()) {
+      toml::table box = *n;
+      box.erase("follow");  // (where the box moves during the run is no input of the bed)
+      inputs.insert("periodic", box);
+    }
     clear_inline(inputs);
     std::ostringstream text;
     text << inputs;

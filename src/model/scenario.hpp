@@ -123,6 +123,7 @@ struct Scenario {
   bool ballistic_skip = false;
   double ballistic_grain_speed = 1e-3;
   PeriodicBox box;  // [periodic]: the axes along which grains wrap, and their bounds
+  int follow = -1;  // [periodic] follow: the dynamic body (index) the box's centre follows
 
   std::vector<Material> materials;
   std::map<std::string, std::uint16_t> material_index;

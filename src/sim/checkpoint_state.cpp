@@ -28,6 +28,18 @@ void CheckpointState::serialize(StateArchive& ar) {
   threads = int(thread_count);
   if (!ar.reading() || ar.has("last_grain_speed"))
     ar.field("last_grain_speed", last_grain_speed, "m/s");
+  if (ar.reading() ? ar.has("skipping") : skipping) {
+    std::int64_t on = skipping;
+    ar.field("skipping", on, "1");
+    skipping = on != 0;
+  }
+  if (ar.reading() ? ar.has("skip_fliers") : !skip_fliers.empty())
+    ar.field("skip_fliers", skip_fliers, "1");
+  if (ar.reading() ? ar.has("periodic_lo") : has_box) {
+    has_box = true;
+    ar.field("periodic_lo", box_lo, "m");
+    ar.field("periodic_hi", box_hi, "m");
+  }
   if (ar.reading() ? ar.has("fingerprint") : !fingerprint.parts.empty()) {
     ArchiveGroup g(ar, "fingerprint");
     fingerprint.serialize(ar);

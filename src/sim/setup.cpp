@@ -57,6 +57,7 @@ SimulationSettings settings_for(const Scenario& s, const DerivedTimestep& d, int
   st.ballistic_skip = s.ballistic_skip;
   st.ballistic_grain_speed = s.ballistic_grain_speed;
   st.box = s.box;
+  st.follow = s.follow;
   return st;
 }
 

@@ -174,6 +174,9 @@ void Simulation::step() {
     return;
   }
   grain_box_valid_ = false;
+  fliers_.clear();  // (a full step: the grains' extent holds them all again)
+  flier_pairs_.clear();
+  flier_mask_.clear();
   const auto start = Profile::Clock::now();
   ctx_.threads = governor_.threads();
   const double dt = settings_.dt;
@@ -185,6 +188,7 @@ void Simulation::step() {
   }
   time_ += dt;
   ++step_index_;
+  if (bodies_ && settings_.follow >= 0 && follow_body()) box_moved_ = true;
   if (bodies_) check_bodies_in_box();  // the bodies' new poses, at the step's end time
   stage(Stage::kWalls, [&] { move_walls(); });
   stage(Stage::kLists, [&] {
@@ -219,40 +223,174 @@ void Simulation::step() {
 // lists, and the walls of prescribed motion must be fixed (else they would pass the waiting
 // grains). It is safe in that no grain can touch a body over a skipped step: the clearance
 // exceeds what a body moves in a step by far, and the test runs every step, so the grains move
-// again (their lists rebuilt on their triggers) before a body comes within the skin. What it
-// leaves out is the bed's own slow motion below the speed bound: grains creeping, or ejecta
-// slower than it still in flight, wait where they are until the body comes back.
+// again (their lists rebuilt on their triggers) before a body comes within the skin.
+//
+// The lander's impact throws grains up, and at Ryugu's gravity a grain thrown at 1 cm/s flies for
+// two minutes: a bed at rest but for its ejecta would never be skipped. So the grains faster than
+// the bound may fly on through a skip if they fly free: at the skip's start each such grain
+// ("flier") must have no pair in the neighbour list within reach (touching, or closing within a
+// step) and be no candidate of a static wall, and there must be at most an eighth of the
+// grains (or 64). A skipped step then moves each flier as a step would move a grain without
+// contacts: the same leapfrog under gravity alone, bit for bit. Every step the skip re-checks,
+// before it moves anything, that each flier's pairs are still apart by more than two grains close
+// in a step, that each flier is clear of every body (as the bed's extent is), and that no flier
+// comes within a step of the lists' rebuild triggers (half the skin from its position at the
+// neighbour list's rebuild; the skin with the wall lists' drift): a pair that was not in the
+// list cannot meet before a rebuild, so the pairs checked are all the pairs that could. When a
+// check fails, the step is a full one (and rebuilds what it must).
+//
+// What it leaves out is the bed's own slow motion below the speed bound: grains creeping, or
+// grains in flight slower than the bound (near the top of their arc), wait where they are until
+// the body comes back or the skip ends.
 bool Simulation::ballistic_clear() {
+  const bool was_skipping = skipping_;
+  skipping_ = false;
   if (!settings_.ballistic_skip || !bodies_ || grains.size() == 0) return false;
-  if (!(last_grain_speed_ < settings_.ballistic_grain_speed)) return false;
   for (const Wall& w : walls)
     if (w.body < 0 && w.motion.kind != MotionKind::kFixed) return false;
-  for (std::size_t b = 0; b < bodies_->size(); ++b)
-    if (!body_clear_of_grains(b)) return false;
+  const auto bodies_clear = [&] {
+    for (std::size_t b = 0; b < bodies_->size(); ++b)
+      if (!body_clear_of_grains(b)) return false;
+    return true;
+  };
+  if (!was_skipping) {  // a skip would begin: which grains fly, and whether they fly free
+    fliers_.clear();
+    flier_pairs_.clear();
+    flier_mask_.clear();
+    grain_box_valid_ = false;  // (its extent leaves the fliers out)
+    if (!(last_grain_speed_ < settings_.ballistic_grain_speed)) {
+      // grains in flight, looked for at every kFlierStride-th step only: a bed in motion under
+      // the body would otherwise pay the search at every step (the step index makes it the same
+      // steps in a restarted run)
+      const bool found = step_index_ % kFlierStride == 0 && find_fliers() && bodies_clear() &&
+                         fliers_fly_free_of_walls();
+      if (!found) {
+        fliers_.clear();
+        flier_pairs_.clear();
+        flier_mask_.clear();
+        grain_box_valid_ = false;
+        return false;
+      }
+    }
+  }
+  if (!fliers_free() || !bodies_clear()) return false;
+  skipping_ = true;
+  return true;
+}
+
+bool Simulation::find_fliers() {
+  const std::size_t n = grains.size();
+  const double v2 = settings_.ballistic_grain_speed * settings_.ballistic_grain_speed;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!grains.fixed(i) && !(grains.velocity[i].squaredNorm() < v2)) {
+      fliers_.push_back(std::uint32_t(i));
+      // (not a bed at rest with a few ejecta, whose pairs the skip would check every step)
+      if (fliers_.size() > std::max<std::size_t>(n / 8, 64)) return false;
+    }
+  flier_mask_.assign(n, 0);
+  for (std::uint32_t i : fliers_) flier_mask_[i] = 1;
+  return true;
+}
+
+bool Simulation::fliers_fly_free_of_walls() {
+  // a flier within reach of a static wall at the lists' last rebuild is not in free flight
+  const auto near_static = [&](const std::vector<std::uint32_t>& candidates) {
+    for (std::uint32_t g : candidates)
+      if (flier_mask_[g]) return true;
+    return false;
+  };
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    if (walls[w].body >= 0) continue;
+    if (near_static(wall_lists_[w].grain) || near_static(mesh_lists_[w].grain)) return false;
+  }
+  for (std::size_t g = 0; g < groups_.size(); ++g)
+    if (walls[groups_[g].walls.front()].body < 0 && near_static(group_lists_[g].grain))
+      return false;
+  mark_fliers();
+  return true;
+}
+
+void Simulation::mark_fliers() {
+  flier_mask_.assign(grains.size(), 0);
+  for (std::uint32_t i : fliers_) flier_mask_[i] = 1;
+  flier_pairs_.clear();
+  const NeighbourList& nl = neighbours_;
+  for (std::size_t i = 0; i + 1 < nl.row_start.size(); ++i)
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k)
+      if (flier_mask_[i] || flier_mask_[nl.partner[k]])
+        flier_pairs_.push_back({std::uint32_t(i), nl.partner[k]});
+}
+
+bool Simulation::fliers_free() const {
+  if (fliers_.empty()) return true;
+  const double dt = settings_.dt, skin = settings_.skin;
+  const Vec3* x = grains.position.data();
+  const double* r = grains.radius.data();
+  double v_max = 0;
+  for (std::uint32_t i : fliers_) v_max = std::max(v_max, grains.velocity[i].norm());
+  // (a flier's speed changes by |g| dt over the step: the margins below take twice the speed)
+  const double step_reach = 2 * (v_max + settings_.gravity.norm() * dt) * dt;
+  for (const auto& [i, j] : flier_pairs_) {
+    const double reach = r[i] + r[j] + 2 * step_reach;
+    if (neighbours_.space().displacement(x[i], x[j]).squaredNorm() < reach * reach) return false;
+  }
+  // no flier may reach the lists' triggers within the step (update_lists)
+  const std::vector<Vec3>& ref = neighbours_.reference_position;
+  if (ref.size() != grains.size()) return false;
+  double d_max = 0;
+  for (std::uint32_t i : fliers_) d_max = std::max(d_max, (x[i] - ref[i]).norm());
+  d_max += step_reach;
+  if (2 * d_max > skin || wall_list_drift_ + d_max > skin) return false;
+  for (std::size_t b = 0; b < bodies_->size(); ++b) {
+    const Vec3 c = bodies_->com(b);
+    for (std::uint32_t i : fliers_)
+      if ((x[i] - c).norm() - r[i] - body_reach_[b] <= skin + 2 * grain_r_max_ + step_reach)
+        return false;
+  }
   return true;
 }
 
 bool Simulation::body_clear_of_grains(std::size_t b) {
   if (!grain_box_valid_) {
     grain_box_.setEmpty();
+    const bool some_fly = !flier_mask_.empty();
     for (std::size_t i = 0; i < grains.size(); ++i) {
+      if (some_fly && flier_mask_[i]) continue;  // (fliers_free tests them one by one)
       grain_box_.extend(Vec3(grains.position[i] - Vec3::Constant(grains.radius[i])));
       grain_box_.extend(Vec3(grains.position[i] + Vec3::Constant(grains.radius[i])));
     }
     grain_box_valid_ = true;
   }
-  return grain_box_.exteriorDistance(bodies_->com(b)) - body_reach_[b] >
-         settings_.skin + 2 * grain_r_max_;
+  // along a periodic axis the bed has no end: only the open axes part it from the body (a body
+  // beside the box is above or below one of the grains' images)
+  const Vec3 c = bodies_->com(b);
+  double d2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (settings_.box.periodic[a]) continue;
+    const double out = std::max({grain_box_.min()[a] - c[a], c[a] - grain_box_.max()[a], 0.0});
+    d2 += out * out;
+  }
+  return std::sqrt(d2) - body_reach_[b] > settings_.skin + 2 * grain_r_max_;
 }
 
 // One step of the bodies alone (the ballistic skip): their leapfrog with the forces of
-// sum_body_forces, the grains' share of them zero.
+// sum_body_forces, the grains' share of them zero; the fliers' leapfrog under gravity alone, as
+// kick_drift and kick would do it (their forces are their weight, their torques zero).
 void Simulation::ballistic_step() {
   const double dt = settings_.dt, h = 0.5 * dt;
   for (std::size_t b = 0; b < bodies_->size(); ++b)
     bodies_->kick(b, h * body_force_[b], h * body_torque_[b]);
   bodies_->drift(dt);
   bodies_->apply_hard_stops();
+  Vec3* x = grains.position.data();
+  Vec3* v = grains.velocity.data();
+  Vec3* f = grains.force.data();
+  for (std::uint32_t i : fliers_) {
+    v[i] += (h * grains.inv_mass[i]) * f[i];
+    x[i] += dt * v[i];
+    f[i] = grains.mass[i] * settings_.gravity;
+    v[i] += (h * grains.inv_mass[i]) * f[i];
+  }
   time_ += dt;
   ++step_index_;
   move_walls();
@@ -379,6 +517,32 @@ void Simulation::check_bodies_in_box() {
   }
 }
 
+// The periodic box following a body. A periodic bed has no origin: the same grains wrapped into
+// a box moved by any amount along a periodic axis are the same infinite bed, so moving the box
+// changes no force. What it changes is where the faces are, and the walls, meshes and bodies,
+// which are not imaged, must keep away from them (check_bodies_in_box): a lander bouncing along
+// a patch would otherwise soon reach across a face. Grains are wrapped into the moved box at the
+// rebuild it triggers (the unwrapped positions do not change: each jump of a period is counted
+// in the grain's image); bodies and walls do not move.
+bool Simulation::follow_body() {
+  PeriodicBox& box = settings_.box;
+  const Vec3 c = bodies_->com(std::size_t(settings_.follow));
+  bool moved = false;
+  for (int a = 0; a < 3; ++a) {
+    if (!box.periodic[a]) continue;
+    const double length = box.length(a), mid = 0.5 * (box.lo[a] + box.hi[a]);
+    if (!(std::abs(c[a] - mid) > kFollowSlack * length)) continue;
+    box.lo[a] = c[a] - 0.5 * length;
+    box.hi[a] = box.lo[a] + length;
+    moved = true;
+  }
+  if (moved) {
+    neighbours_.set_box(box);  // (the lengths, and so the pair space, kept to round-off)
+    ctx_.space = neighbours_.space();
+  }
+  return moved;
+}
+
 std::string Simulation::deepest_overlap() const {
   const Particles& p = grains;
   double best = 0;
@@ -445,10 +609,11 @@ void Simulation::update_lists(double max_displacement) {
       wall_move = std::max(wall_move, w.displacement_bound(last_rebuild_time_, time_));
   const double skin = settings_.skin;
   if (settings_.rebuild_every_step) wall_move = 2 * skin;  // both triggers fire
-  if (2.0 * max_displacement > skin || settings_.rebuild_every_step) {
+  if (2.0 * max_displacement > skin || settings_.rebuild_every_step || box_moved_) {
     // a grain wrapped across a periodic face jumped by a period: the wall and mesh lists, built
     // on positions, follow it
-    if (grains.wrap_into(settings_.box)) wall_move = 2 * skin;
+    if (grains.wrap_into(settings_.box) || box_moved_) wall_move = 2 * skin;
+    box_moved_ = false;
     neighbours_.rebuild(grains, ctx_.threads);
     wall_list_drift_ += max_displacement;
     max_displacement = 0;
@@ -676,6 +841,11 @@ CheckpointState Simulation::checkpoint(const std::string& scenario_toml) const {
   s.scenario_toml = scenario_toml;
   s.threads = settings_.threads;
   s.last_grain_speed = last_grain_speed_;
+  if (skipping_) s.skip_fliers = fliers_;
+  s.skipping = skipping_;
+  s.has_box = settings_.box.any();
+  s.box_lo = settings_.box.lo;
+  s.box_hi = settings_.box.hi;
   s.particles = grains;
   s.skin = settings_.skin;
   s.last_rebuild_time = last_rebuild_time_;
@@ -761,6 +931,24 @@ void Simulation::restore(const CheckpointState& s) {
     throw InputError("checkpoint's contact history keeps " + s.pairs.history.layout().names() +
                      ", the scenario's sub-models " + neighbours_.history.layout().names());
   neighbours_.configure(grains.radius, settings_.skin);
+  if (settings_.follow >= 0 && s.has_box) {
+    // where the box had followed its body to (a checkpoint of another box, e.g. a bed settled
+    // in one of other lengths, keeps the scenario's)
+    PeriodicBox moved = settings_.box;
+    bool same = true;
+    for (int a = 0; a < 3; ++a) {
+      if (!moved.periodic[a]) continue;
+      moved.lo[a] = s.box_lo[a];
+      moved.hi[a] = s.box_hi[a];
+      same = same &&
+             std::abs(moved.length(a) - settings_.box.length(a)) <= 1e-9 * settings_.box.length(a);
+    }
+    if (same) {
+      settings_.box = moved;
+      neighbours_.set_box(moved);
+      ctx_.space = neighbours_.space();
+    }
+  }
   static_cast<PairList&>(neighbours_) = s.pairs;
   neighbours_.assign_slabs();
   move_walls();
@@ -797,6 +985,15 @@ void Simulation::restore(const CheckpointState& s) {
     compute_forces();
   }
   restore_sensors(s);
+  // a skip under way goes on with the grains it moves (their pairs are the restored list's)
+  skipping_ = s.skipping;
+  fliers_ = s.skip_fliers;
+  if (std::any_of(fliers_.begin(), fliers_.end(),
+                  [&](std::uint32_t i) { return i >= grains.size(); }))
+    throw InputError("checkpoint", "skip_fliers", "",
+                     "a grain slot beyond the checkpoint's grains");
+  if (!fliers_.empty()) mark_fliers();
+  grain_box_valid_ = false;
 }
 
 }  // namespace regolith

@@ -28,6 +28,13 @@
 
 namespace regolith {
 
+// [periodic] follow: the box moves once the followed body is this fraction of a periodic length
+// off its centre (Simulation::follow_body).
+inline constexpr double kFollowSlack = 0.125;
+// The ballistic skip looks for grains in flight (Simulation::ballistic_clear) at every this
+// many steps, while it waits to begin.
+inline constexpr std::int64_t kFlierStride = 16;
+
 struct SimulationSettings {
   double dt = 1e-5;             // s
   Vec3 gravity = Vec3::Zero();  // m/s^2
@@ -51,6 +58,9 @@ struct SimulationSettings {
   // the grains moves the bodies alone, the grains waiting at rest.
   bool ballistic_skip = false;
   double ballistic_grain_speed = 1e-3;
+  // [periodic] follow: the dynamic body (index) whose centre of mass the periodic box's centre
+  // follows along the periodic axes (Simulation::follow_body), or -1 for a box that stays put.
+  int follow = -1;
 };
 
 // Per-step quantities computed in the force pass at no extra cost.
@@ -106,6 +116,8 @@ class Simulation {
   double kinetic_energy() const;  // J, translational + rotational, grains and bodies
   // Steps the ballistic skip made (bodies alone), since the start or the restart.
   std::int64_t skipped_steps() const { return skipped_steps_; }
+  // The grains in flight that skipped steps move (ballistic_clear), while the skip lasts.
+  std::size_t flier_count() const { return fliers_.size(); }
   // m/s, the largest grain speed at the last step that moved the grains (the skip's test; kept
   // in the checkpoint so that a restart skips where the straight run does)
   double last_grain_speed() const { return last_grain_speed_; }
@@ -172,6 +184,10 @@ class Simulation {
   // box while grains may touch them: walls are not imaged, so a grain coming back through the
   // opposite face could land inside the body.
   void check_bodies_in_box();
+  // [periodic] follow: when the followed body's centre of mass is more than kFollowSlack of a
+  // periodic length off the box's centre along that axis, moves the box's bounds (its lengths
+  // kept) to centre it there; returns whether the box moved (the lists must then be rebuilt).
+  bool follow_body();
   // Whether body b's bounding sphere is farther from the grains' bounding box (grain_box_,
   // computed here when not valid) than the skin and a grain diameter: no grain can touch it.
   bool body_clear_of_grains(std::size_t b);
@@ -180,6 +196,14 @@ class Simulation {
   void sum_body_forces();
   void attach_floors();
   bool ballistic_clear();  // whether this step may move the bodies alone
+  // At a skip's start: the grains faster than the skip's speed bound (fliers_, flier_mask_);
+  // false if they are too many for the skip to pay (an eighth of the grains, or 64).
+  bool find_fliers();
+  // Whether no flier is a candidate of a static wall's list; then collects their pairs.
+  bool fliers_fly_free_of_walls();
+  bool fliers_free() const;
+  void mark_fliers();  // flier_mask_ and flier_pairs_ from fliers_ and the neighbour list  // every
+                       // flier still free, and the lists' triggers not reached
   void ballistic_step();
   void compute_forces();
   void group_pass(std::size_t group, const PassContext& ctx);
@@ -217,6 +241,13 @@ class Simulation {
   std::int64_t step_index_ = 0;
   std::int64_t resorts_ = 0;
   std::int64_t skipped_steps_ = 0;
+  // The ballistic skip's state: whether the last step was skipped, and the grains it moves with
+  // the bodies (slots; empty but while skipping), their pairs (i, j) in the neighbour list, and
+  // which slots they are (flier_mask_, sized with fliers_).
+  bool skipping_ = false;
+  std::vector<std::uint32_t> fliers_;
+  std::vector<std::array<std::uint32_t, 2>> flier_pairs_;
+  std::vector<char> flier_mask_;
   double last_grain_speed_ = std::numeric_limits<double>::infinity();
   Eigen::AlignedBox3d grain_box_;  // the grains' extent (radii included), while they wait
   bool grain_box_valid_ = false;
@@ -237,6 +268,7 @@ class Simulation {
   WallPass wall_pass_ = nullptr;
   MeshPass mesh_pass_ = nullptr;
   GroupPass group_pass_ = nullptr;
+  bool box_moved_ = false;  // follow_body moved the box: the next lists stage rebuilds all lists
   double wall_list_drift_ = 0;  // m, grain displacement the wall lists have seen beyond d  // the
                                 // wall passes' per-chunk force and torque sums
 };

@@ -3,11 +3,18 @@
 // flies at grains at rest (no gravity, so they stay exactly at rest) and strikes one: with the
 // skip on, the steps before it comes near are skipped, and its whole trajectory, through the
 // impact, is that of the run without the skip, bit for bit; the struck grain's too.
+//
+// Grains in flight (faster than the skip's bound, touching nothing) fly on through a skip: a
+// grain thrown up from a bed of fixed grains under gravity flies its arc, the bed and a distant
+// body waiting or flying alike, and its arc, its landing on the bed and the body's flight are
+// those of the run without the skip, bit for bit, through a restart in the middle of a skip.
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 
 #include "../support/harness.hpp"
+#include "sim/checkpoint_state.hpp"
 
 namespace regolith {
 namespace {
@@ -66,6 +73,90 @@ TEST(BallisticSkip, SkippedStepsLeaveTheTrajectoryBitForBit) {
     ASSERT_EQ(full.body[k], skipped.body[k]) << "step " << k + 1;
     ASSERT_EQ(full.grain[k], skipped.grain[k]) << "step " << k + 1;
   }
+}
+
+// Three fixed grains 1 cm apart at z = 0 (the bed), a grain thrown up at 0.3 m/s from 3 cm
+// above the middle one under g = 1 m/s^2 (it lands on it 0.66 s later and bounces), and a shell
+// body 1 m away, falling alongside.
+std::unique_ptr<Simulation> thrown(bool skip) {
+  const double r = 5e-3, dt = 1e-5;
+  Particles p;
+  for (int k = 0; k < 3; ++k) {
+    p.add(k, Vec3(0.01 * (k - 1), 0, 0), Vec3::Zero(), Vec3::Zero(), r, 2500, 0);
+    p.fix(std::size_t(k));
+  }
+  p.add(3, Vec3(0, 0, 0.03), Vec3(0.001, 0, 0.3), Vec3::Zero(), r, 2500, 0);
+  BodySpec b = testing::body("ball", 0.05, Vec3(1.0, 0, 0.2), 0.05 * 0.4 * 0.02 * 0.02);
+  b.velocity = Vec3(0, 0.01, 0.1);
+  Wall w;
+  w.name = "ball";
+  w.body = 0;
+  w.shape = WallShape::kSphereShell;
+  w.side = WallSide::kOuter;
+  w.shell_radius = 0.02;
+  w.origin0 = b.com;
+  SimulationSettings st = settings(dt, Vec3(0, 0, -1.0), 1e-3);
+  st.ballistic_skip = skip;
+  auto sim = std::make_unique<Simulation>(p, std::vector<Wall>{w},
+                                          std::vector<Material>{material(0.5, 1.0, 0.3)},
+                                          contact(1e4), std::vector<MaterialPairOverride>{}, st);
+  sim->attach_bodies(
+      std::make_unique<RigidBodies>(std::vector<BodySpec>{b}, std::vector<JointSpec>{}));
+  sim->initialize();
+  return sim;
+}
+
+TEST(BallisticSkip, GrainsInFlightFlyOnThroughTheSkipBitForBit) {
+  auto full = thrown(false), skipped = thrown(true), resumed = thrown(true);
+  const std::size_t flier = full->slot_of(3);
+  double top = 0, low_after_top = 1;
+  std::int64_t skipped_mid = -1;
+  int checkpoint_step = -1;
+  const auto path = std::filesystem::temp_directory_path() / "regolith_flier_restart.h5";
+  for (int k = 0; k < 80000; ++k) {  // 0.8 s: up, down onto the bed (at ~0.66 s), and off it
+    full->step();
+    skipped->step();
+    const Vec3 x = full->grains.position[flier];
+    top = std::max(top, x.z());
+    if (top > x.z() + 1e-3) low_after_top = std::min(low_after_top, x.z());
+    if (k >= 30000 && skipped_mid < 0 && skipped->flier_count() == 1) {
+      // near the top of the arc, a skip under way with its flier
+      skipped_mid = skipped->skipped_steps();
+      checkpoint_step = k + 1;
+      write_checkpoint(path, skipped->checkpoint("test"));
+    }
+    ASSERT_EQ(full->grains.position[flier], skipped->grains.position[flier]) << "step " << k + 1;
+    ASSERT_EQ(full->grains.velocity[flier], skipped->grains.velocity[flier]) << "step " << k + 1;
+    ASSERT_EQ(full->bodies()->com(0), skipped->bodies()->com(0)) << "step " << k + 1;
+  }
+  std::printf(
+      "skipped %lld of 80000 steps (%lld by step %d); the thrown grain rose to z = %.6f m\n",
+      static_cast<long long>(skipped->skipped_steps()), static_cast<long long>(skipped_mid),
+      checkpoint_step, top);
+  // it rose by v^2 / 2g = 45 mm (the leapfrog's arc is exact under constant gravity to round-off)
+  EXPECT_NEAR(top - 0.03, 0.3 * 0.3 / 2.0, 1e-5);
+  // it came down onto the middle grain (centres 2r apart at the deepest) and bounced off
+  EXPECT_LT(low_after_top, 0.0101);
+  EXPECT_GT(full->grains.velocity[flier].z(), 0.0);
+  EXPECT_EQ(full->skipped_steps(), 0);
+  // the flight is skipped but for the steps that rebuild its list (every half skin of its
+  // motion: 0.5 mm at up to 0.3 m/s) and those that wait for the search (every 16th step)
+  ASSERT_GE(checkpoint_step, 30001) << "no skip under way after step 30000";
+  EXPECT_GT(skipped_mid, 0.8 * checkpoint_step);
+  // the restart goes on with the skip under way: the same arc, landing and flight to the bit
+  resumed->restore(read_checkpoint(path));
+  std::filesystem::remove(path);
+  EXPECT_EQ(resumed->flier_count(), 1u);
+  auto again = thrown(false);
+  for (int k = 0; k < checkpoint_step; ++k) again->step();
+  for (int k = checkpoint_step; k < 80000; ++k) {
+    again->step();
+    resumed->step();
+  }
+  EXPECT_EQ(again->grains.position[flier], resumed->grains.position[flier]);
+  EXPECT_EQ(again->grains.velocity[flier], resumed->grains.velocity[flier]);
+  EXPECT_EQ(again->bodies()->com(0), resumed->bodies()->com(0));
+  EXPECT_EQ(resumed->skipped_steps() + skipped_mid, skipped->skipped_steps());
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ namespace {
 
 // MASCOT (its walls reach 0.2345 m from its centre of mass) with its centre of mass at x = x0,
 // at height z0, over four grains on the floor of a periodic patch x, y in [-0.4, 0.4].
-std::string scenario(double x0, double z0) {
+std::string scenario(double x0, double z0, const std::string& follow = "") {
   return R"(
 [simulation]
 duration = 0.01
@@ -36,6 +36,8 @@ dt = 1e-5
 [periodic]
 x = [-0.4, 0.4]
 y = [-0.4, 0.4]
+)" + follow +
+         R"(
 [[walls]]
 name = "floor"
 type = "plane"
@@ -62,15 +64,21 @@ velocity = [0.0, 0.0, 0.0]
 )";
 }
 
-// The first 100 steps; the message of the stop, or empty.
-std::string run(double x0, double z0) {
-  testing::ScenarioFile f("body_periodic_face", scenario(x0, z0));
+// The first 100 steps; the message of the stop, or empty. `box_centre`: the box's centre along
+// x after them.
+std::string run(double x0, double z0, const std::string& follow = "",
+                double* box_centre = nullptr) {
+  testing::ScenarioFile f("body_periodic_face", scenario(x0, z0, follow));
   Scenario s = load_scenario(f, {});
   regolith::Setup setup = build_setup(s, 1, {});
   try {
     for (int k = 0; k < 100; ++k) setup.sim->step();
   } catch (const InstabilityError& e) {
     return e.what();
+  }
+  if (box_centre) {
+    const PeriodicBox& box = setup.sim->settings().box;
+    *box_centre = 0.5 * (box.lo.x() + box.hi.x());
   }
   return "";
 }
@@ -92,6 +100,26 @@ TEST(BodyPeriodicFace, InsideTheFacesOrClearOfTheGrainsItRunsOn) {
   EXPECT_EQ(run(0.15, 0.125), "");
   // across the face, but 1 m above the grains: clear of them (no grain can reach it)
   EXPECT_EQ(run(0.20, 1.0), "");
+}
+
+// [periodic] follow = "mascot": the box's centre moves to the lander, 0.2 m off centre at the
+// first step (more than an eighth of the 0.8 m length), so it no longer reaches across a face.
+TEST(BodyPeriodicFace, ABoxThatFollowsTheBodyKeepsItAwayFromTheFaces) {
+  double centre = 0;
+  EXPECT_EQ(run(0.20, 0.125, "follow = \"mascot\"", &centre), "");
+  EXPECT_NEAR(centre, 0.20, 1e-12);
+  // within an eighth of the length of the centre, the box stays put
+  EXPECT_EQ(run(0.05, 0.125, "follow = \"mascot\"", &centre), "");
+  EXPECT_DOUBLE_EQ(centre, 0.0);
+  // the body must be a dynamic body of the scenario
+  try {
+    run(0.0, 0.125, "follow = \"lander\"");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("periodic.follow"), std::string::npos) << m;
+    EXPECT_NE(m.find("no dynamic [[bodies]] entry has this name"), std::string::npos) << m;
+  }
 }
 
 }  // namespace

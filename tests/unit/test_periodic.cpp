@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <set>
@@ -343,6 +344,82 @@ TEST(Periodic, OneAndTwoThreadsAndARestartAreBitIdentical) {
     resumed->step();
   }
   expect_bit_identical(a->grains, resumed->grains);
+}
+
+// [periodic] follow: the box's bounds move with a body (Simulation::follow_body). A periodic
+// bed has no origin, so the grains wrapped into a moved box are the same infinite bed: the 3 x 3
+// tiled bed of grains flying about on their floor, under a ball that crosses it at 3 m/s high
+// above (clear of the grains, so it may cross the faces), follows the run whose box stays put,
+// unwrapped grain for grain, to round-off (the wrapped positions differ by whole periods, which
+// changes the round-off of every difference taken from them).
+TEST(Periodic, ABoxThatFollowsABodyLeavesTheGrainsWhereTheyWere) {
+  const double L = 0.02, side = 3 * L;
+  auto run = [&](bool follow) {
+    Particles p;
+    const Particles cell = bed_cell(L, 0.5);
+    std::int64_t id = 0;
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c < 3; ++c)
+        for (std::size_t i = 0; i < cell.size(); ++i)
+          p.add(id++, cell.position[i] + Vec3(a * L, c * L, 0), cell.velocity[i], cell.spin[i],
+                cell.radius[i], 2500, 0);
+    SimulationSettings st = testing::settings(1e-5, Vec3(0, 0, -9.81), 2e-4, 1);
+    st.box = box_of(true, true, false, Vec3::Zero(), Vec3(side, side, 0));
+    st.follow = follow ? 0 : -1;
+    BodySpec b = testing::body("ball", 0.05, Vec3(0.5 * side, 0.5 * side, 0.2), 2e-6);
+    b.velocity = Vec3(3.0, 1.5, 0.0);  // m/s: 6 cm along x in 2,000 steps, a box length
+    Wall w;
+    w.name = "ball";
+    w.body = 0;
+    w.shape = WallShape::kSphereShell;
+    w.side = WallSide::kOuter;
+    w.shell_radius = 0.01;
+    w.origin0 = b.com;
+    auto sim = std::make_unique<Simulation>(
+        std::move(p), std::vector<Wall>{testing::floor_plane(), w},
+        std::vector<Material>{testing::material(0.5, 0.5, 0.5, 0.1)},
+        testing::contact(2e3, TangentialModel::kLinearHistory, RollingModel::kSds),
+        std::vector<MaterialPairOverride>{}, st);
+    sim->attach_bodies(
+        std::make_unique<RigidBodies>(std::vector<BodySpec>{b}, std::vector<JointSpec>{}));
+    sim->initialize();
+    return sim;
+  };
+  auto still = run(false), moving = run(true);
+  double worst = 0;
+  int moves = 0;
+  double lo_before = moving->settings().box.lo.x();
+  for (int s = 0; s < 2000; ++s) {
+    still->step();
+    moving->step();
+    if (moving->settings().box.lo.x() != lo_before) ++moves;
+    lo_before = moving->settings().box.lo.x();
+    for (std::size_t i = 0; i < still->grains.size(); ++i) {
+      const Vec3 a =
+          still->settings().box.unwrapped(still->grains.position[i], still->grains.image[i]);
+      const Vec3 b =
+          moving->settings().box.unwrapped(moving->grains.position[i], moving->grains.image[i]);
+      worst = std::max(worst, (a - b).norm());
+    }
+  }
+  const PeriodicBox& box = moving->settings().box;
+  const Vec3 c = moving->bodies()->com(0);
+  std::printf(
+      "the box moved %d times; its centre (%.4f, %.4f) m, the ball's (%.4f, %.4f) m; "
+      "largest difference of an unwrapped centre %.3g m\n",
+      moves, 0.5 * (box.lo.x() + box.hi.x()), 0.5 * (box.lo.y() + box.hi.y()), c.x(), c.y(), worst);
+  // it moved each time the ball was an eighth of a length off centre: ~6 cm / 7.5 mm along x
+  EXPECT_GE(moves, 7);
+  EXPECT_LE(std::abs(c.x() - 0.5 * (box.lo.x() + box.hi.x())), side / 8 + 1e-3);
+  EXPECT_LE(std::abs(c.y() - 0.5 * (box.lo.y() + box.hi.y())), side / 8 + 1e-3);
+  EXPECT_NEAR(box.length(0), side, 1e-15);
+  // the grains: the same motion (1e-9 m is 1e-6 of a radius; the forces differ in round-off)
+  EXPECT_LT(worst, 1e-9);
+  // and they live in the moved box (wrapped at its rebuilds: outside by at most half the skin)
+  for (const Vec3& x : moving->grains.position) {
+    ASSERT_GE(x.x(), box.lo.x() - 1e-4);
+    ASSERT_LE(x.x(), box.hi.x() + 1e-4);
+  }
 }
 
 }  // namespace
