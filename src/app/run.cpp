@@ -531,7 +531,14 @@ int run_scenario(const RunOptions& o) {
     while (sim.step_index() < total_steps) {
       if ((signal = interrupt_signal()) != 0) break;  // at the end of the step before
       arm_recording(sim.step_index() + 1);
+      const std::int64_t renewed = sim.bed_refreshes();
       sim.step();
+      if (sim.bed_refreshes() != renewed)
+        std::cerr << "regolith: t = " << sim.time() << " s: fresh bed under body '"
+                  << sim.bodies()->spec(std::size_t(sim.settings().follow)).name
+                  << "', a box length from where it last touched the ground ([periodic] "
+                     "fresh_bed; renewal "
+                  << sim.bed_refreshes() << ")\n";
       emit(sim.step_index());
       line.update(sim.time(), sim.step_index(), sim.grains.size());
     }
@@ -596,7 +603,8 @@ int run_scenario(const RunOptions& o) {
   for (const BounceProbe& b : bounces) print_bounces(std::cout, b.name(), b.record().bounces);
   if (sim.skipped_steps() > 0)
     std::cerr << "regolith: ballistic skip: " << sim.skipped_steps() << " of " << steps
-              << " steps moved the bodies alone (grains at rest, bodies clear of them)\n";
+              << " steps moved the bodies alone (grains at rest or in free flight, bodies clear "
+                 "of them)\n";
   if (sim.governor().max_threads() > 1)
     std::cerr << "regolith: " << sim.governor().report() << "\n";
   if (o.profile) {

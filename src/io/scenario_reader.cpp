@@ -1361,6 +1361,7 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
       s.box.hi[a] = b[1];
     }
     if (t.has("follow")) t.string("follow");  // (a body's name: resolved once bodies are read)
+    s.fresh_bed = t.boolean("fresh_bed", false);
     t.finish();
     t.require(s.box.any(), "x", "[periodic] needs at least one of x, y, z = [lo, hi] (m)");
   }
@@ -1513,6 +1514,18 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
   if (top.has_table("periodic")) {  // [periodic] follow, now that the bodies are known
     TableReader t = top.table("periodic");
     if (t.has("follow")) s.follow = read_dynamic_body(t, s, "follow");
+    t.require(!s.fresh_bed || s.follow >= 0, "fresh_bed",
+              "needs follow = \"BODY\": the bed is renewed under the body the box follows");
+    for (const Wall& w : s.walls) {  // the bed may be moved along the periodic axes
+      if (!s.fresh_bed || w.body >= 0) continue;
+      bool across = w.shape == WallShape::kPlane && w.motion.kind == MotionKind::kFixed;
+      for (int a = 0; a < 3 && across; ++a)
+        across = !s.box.periodic[a] || std::abs(w.frame0(a, 2)) < 1e-12;
+      t.require(across, "fresh_bed",
+                "needs every wall that is no body's to be a fixed plane whose normal lies across "
+                "the periodic axes (a bed moved along them must rest on it as before); wall '" +
+                    w.name + "' is not");
+    }
   }
   for (TableReader t : top.tables("thrusters"))
     s.thrusters.push_back(read_thruster(t, s.thrusters.size(), s));
@@ -1730,6 +1743,7 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
     if (const toml::table* n = root["periodic"].as_table()) {
       toml::table box = *n;
       box.erase("follow");  // (where the box moves during the run is no input of the bed)
+      box.erase("fresh_bed");
       inputs.insert("periodic", box);
     }
     clear_inline(inputs);

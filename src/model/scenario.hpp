@@ -122,8 +122,9 @@ struct Scenario {
   // (Simulation::ballistic_clear): grains count as at rest below this speed (m/s)
   bool ballistic_skip = false;
   double ballistic_grain_speed = 1e-3;
-  PeriodicBox box;  // [periodic]: the axes along which grains wrap, and their bounds
-  int follow = -1;  // [periodic] follow: the dynamic body (index) the box's centre follows
+  PeriodicBox box;         // [periodic]: the axes along which grains wrap, and their bounds
+  int follow = -1;         // [periodic] follow: the dynamic body (index) the box's centre follows
+  bool fresh_bed = false;  // [periodic] fresh_bed: the bed renewed under a body that hopped on
 
   std::vector<Material> materials;
   std::map<std::string, std::uint16_t> material_index;

@@ -35,6 +35,11 @@ void CheckpointState::serialize(StateArchive& ar) {
   }
   if (ar.reading() ? ar.has("skip_fliers") : !skip_fliers.empty())
     ar.field("skip_fliers", skip_fliers, "1");
+  if (ar.reading() ? ar.has("bed_refreshes") : has_fresh_bed) {
+    has_fresh_bed = true;
+    ar.field("fresh_bed_touch", fresh_bed_touch, "m");
+    ar.field("bed_refreshes", bed_refreshes, "1");
+  }
   if (ar.reading() ? ar.has("periodic_lo") : has_box) {
     has_box = true;
     ar.field("periodic_lo", box_lo, "m");

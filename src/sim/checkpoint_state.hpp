@@ -58,6 +58,11 @@ struct CheckpointState {
   // the grains in flight it moves (absent when none, and in older checkpoints)
   bool skipping = false;
   std::vector<std::uint32_t> skip_fliers;
+  // [periodic] fresh_bed: where the followed body last touched the ground (m, its centre of
+  // mass) and the renewals of the bed so far (absent without it)
+  bool has_fresh_bed = false;
+  Vec3 fresh_bed_touch = Vec3::Zero();
+  std::int64_t bed_refreshes = 0;
   bool has_box = false;
   Vec3 box_lo = Vec3::Zero(), box_hi = Vec3::Zero();
 

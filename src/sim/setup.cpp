@@ -58,6 +58,7 @@ SimulationSettings settings_for(const Scenario& s, const DerivedTimestep& d, int
   st.ballistic_grain_speed = s.ballistic_grain_speed;
   st.box = s.box;
   st.follow = s.follow;
+  st.fresh_bed = s.fresh_bed;
   return st;
 }
 
@@ -1107,6 +1108,7 @@ Setup build_setup(Scenario& s, int threads, const SettleProgress& progress) {
   } else {
     out.sim->initialize();
   }
+  if (s.fresh_bed) out.sim->keep_fresh_bed();  // the bed at the start (a restart's too)
   if (!s.sensors.empty()) out.sim->attach_sensors(s.sensors);
   return out;
 }

@@ -169,6 +169,7 @@ double Simulation::body_wall_displacement() const {
 // One step, as data flows (leapfrog kick-drift-kick, as pkdgrav; thesis Sec. 1.3): a list of
 // named stages, each timed into the profile (core/profile.hpp).
 void Simulation::step() {
+  if (fresh_ && bed_refresh_due()) refresh_bed();
   if (ballistic_clear()) {
     ballistic_step();
     return;
@@ -203,6 +204,7 @@ void Simulation::step() {
   if (bodies_) stage(Stage::kBodySums, [&] { sum_body_forces(); });
   stage(Stage::kKick, [&] { kick(0.5 * dt); });
   if (!sensors_.empty()) stage(Stage::kSensors, [&] { sense(); });
+  if (fresh_) note_ground_touch();
   if (!(diag_.max_overlap_ratio <= settings_.max_overlap_ratio)) {
     std::ostringstream m;
     m << "unstable at t = " << time_ << " s (step " << step_index_ << "): maximum overlap is "
@@ -350,6 +352,19 @@ bool Simulation::fliers_free() const {
   return true;
 }
 
+bool Simulation::body_clear_of(const Eigen::AlignedBox3d& extent, std::size_t b) const {
+  // along a periodic axis the bed has no end: only the open axes part it from the body (a body
+  // beside the box is above or below one of the grains' images)
+  const Vec3 c = bodies_->com(b);
+  double d2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (settings_.box.periodic[a]) continue;
+    const double out = std::max({extent.min()[a] - c[a], c[a] - extent.max()[a], 0.0});
+    d2 += out * out;
+  }
+  return std::sqrt(d2) - body_reach_[b] > settings_.skin + 2 * grain_r_max_;
+}
+
 bool Simulation::body_clear_of_grains(std::size_t b) {
   if (!grain_box_valid_) {
     grain_box_.setEmpty();
@@ -361,16 +376,7 @@ bool Simulation::body_clear_of_grains(std::size_t b) {
     }
     grain_box_valid_ = true;
   }
-  // along a periodic axis the bed has no end: only the open axes part it from the body (a body
-  // beside the box is above or below one of the grains' images)
-  const Vec3 c = bodies_->com(b);
-  double d2 = 0;
-  for (int a = 0; a < 3; ++a) {
-    if (settings_.box.periodic[a]) continue;
-    const double out = std::max({grain_box_.min()[a] - c[a], c[a] - grain_box_.max()[a], 0.0});
-    d2 += out * out;
-  }
-  return std::sqrt(d2) - body_reach_[b] > settings_.skin + 2 * grain_r_max_;
+  return body_clear_of(grain_box_, b);
 }
 
 // One step of the bodies alone (the ballistic skip): their leapfrog with the forces of
@@ -541,6 +547,105 @@ bool Simulation::follow_body() {
     ctx_.space = neighbours_.space();
   }
   return moved;
+}
+
+// Fresh ground. A lander on a periodic patch that hops farther than the patch is long comes down
+// on the patch it left, crater and ejecta included (and the ejecta of its images, one a box
+// length away in every direction, rain on it: the patch stands for an infinite array of
+// landers). On an asteroid it would come down on ground it has not touched. So, with
+// [periodic] fresh_bed, once the followed body is a box length from where it last touched the
+// ground (along the periodic axes), touches no grain, and is clear of the bed as it was at the
+// start (by the skin and a grain diameter, along the open axes, as the ballistic skip wants it),
+// the grains are replaced by the start's, translated with the box: the same bed, its springs
+// and its static walls' lists (a translation along the periodic axes changes neither the bed
+// nor the planes across those axes it rests on). The ejecta of the contact before are gone with
+// the old grains, as they would fall behind a lander that flew on.
+void Simulation::keep_fresh_bed() {
+  if (settings_.follow < 0 || !bodies_)
+    throw std::logic_error("keep_fresh_bed: the settings follow no body");
+  for (const Wall& w : walls) {
+    if (w.body >= 0) continue;
+    bool across = w.shape == WallShape::kPlane && w.motion.kind == MotionKind::kFixed;
+    for (int a = 0; a < 3 && across; ++a)
+      across = !settings_.box.periodic[a] || std::abs(w.frame0(a, 2)) < 1e-12;
+    if (!across)
+      throw std::logic_error("keep_fresh_bed: wall '" + w.name +
+                             "' is no fixed plane across the periodic axes");
+  }
+  fresh_ = std::make_unique<FreshBed>();
+  FreshBed& f = *fresh_;
+  f.grains = grains;
+  f.pairs = neighbours_;
+  f.walls = wall_lists_;
+  f.meshes = mesh_lists_;
+  f.groups = group_lists_;
+  f.box_lo = settings_.box.lo;
+  f.extent.setEmpty();
+  for (std::size_t i = 0; i < grains.size(); ++i) {
+    f.extent.extend(Vec3(grains.position[i] - Vec3::Constant(grains.radius[i])));
+    f.extent.extend(Vec3(grains.position[i] + Vec3::Constant(grains.radius[i])));
+  }
+  if (!(last_touch_ == last_touch_)) last_touch_ = bodies_->com(std::size_t(settings_.follow));
+}
+
+void Simulation::note_ground_touch() {
+  const std::size_t b = std::size_t(settings_.follow);
+  // (contact high above the bed is ejecta on the body, not ground)
+  if (diag_.body_contacts[b] > 0 && !body_clear_of(fresh_->extent, b))
+    last_touch_ = bodies_->com(b);
+}
+
+bool Simulation::bed_refresh_due() {
+  const std::size_t b = std::size_t(settings_.follow);
+  if (diag_.body_contacts[b] > 0) return false;
+  const Vec3 c = bodies_->com(b);
+  double d2 = 0, length = 0;
+  for (int a = 0; a < 3; ++a)
+    if (settings_.box.periodic[a]) {
+      d2 += (c[a] - last_touch_[a]) * (c[a] - last_touch_[a]);
+      length = std::max(length, settings_.box.length(a));
+    }
+  return d2 >= length * length && body_clear_of(fresh_->extent, b);  // (false while NaN)
+}
+
+void Simulation::refresh_bed() {
+  const FreshBed& f = *fresh_;
+  Vec3 shift = Vec3::Zero();  // m, the box's move since the start
+  for (int a = 0; a < 3; ++a)
+    if (settings_.box.periodic[a]) shift[a] = settings_.box.lo[a] - f.box_lo[a];
+  grains = f.grains;
+  for (Vec3& x : grains.position) x += shift;
+  static_cast<PairList&>(neighbours_) = f.pairs;
+  grains.wrap_into(settings_.box);
+  neighbours_.rebuild(grains, ctx_.threads);  // (the same pairs: their history carried)
+  index_ids();
+  wall_lists_ = f.walls;
+  mesh_lists_ = f.meshes;
+  group_lists_ = f.groups;
+  for (std::size_t w = 0; w < walls.size(); ++w)  // the bodies' walls: none of these grains
+    if (walls[w].body >= 0) {
+      wall_lists_[w] = WallContactList{{}, HistoryStore(history_layout())};
+      mesh_lists_[w] = MeshContactList{};
+    }
+  for (std::size_t g = 0; g < groups_.size(); ++g)
+    if (walls[groups_[g].walls.front()].body >= 0) group_lists_[g] = GroupContactList{};
+  rebuild_wall_and_group_lists();
+  rebuild_mesh_lists(grains, walls, settings_.skin, mesh_lists_, ctx_.threads);
+  wall_list_drift_ = 0;
+  last_rebuild_time_ = time_;
+  mark_body_poses();
+  compute_forces();
+  double v2 = 0;
+  for (const Vec3& v : grains.velocity) v2 = std::max(v2, v.squaredNorm());
+  last_grain_speed_ = std::sqrt(v2);
+  skipping_ = false;
+  fliers_.clear();
+  flier_pairs_.clear();
+  flier_mask_.clear();
+  grain_box_valid_ = false;
+  // once a hop: the next renewal waits for the body to touch the ground again
+  last_touch_ = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  ++bed_refreshes_;
 }
 
 std::string Simulation::deepest_overlap() const {
@@ -842,6 +947,9 @@ CheckpointState Simulation::checkpoint(const std::string& scenario_toml) const {
   s.threads = settings_.threads;
   s.last_grain_speed = last_grain_speed_;
   if (skipping_) s.skip_fliers = fliers_;
+  s.has_fresh_bed = fresh_ != nullptr;
+  s.fresh_bed_touch = last_touch_;
+  s.bed_refreshes = bed_refreshes_;
   s.skipping = skipping_;
   s.has_box = settings_.box.any();
   s.box_lo = settings_.box.lo;
@@ -985,6 +1093,10 @@ void Simulation::restore(const CheckpointState& s) {
     compute_forces();
   }
   restore_sensors(s);
+  if (fresh_ && s.has_fresh_bed) {
+    last_touch_ = s.fresh_bed_touch;
+    bed_refreshes_ = s.bed_refreshes;
+  }
   // a skip under way goes on with the grains it moves (their pairs are the restored list's)
   skipping_ = s.skipping;
   fliers_ = s.skip_fliers;

@@ -61,6 +61,11 @@ struct SimulationSettings {
   // [periodic] follow: the dynamic body (index) whose centre of mass the periodic box's centre
   // follows along the periodic axes (Simulation::follow_body), or -1 for a box that stays put.
   int follow = -1;
+  // [periodic] fresh_bed: once the followed body is a box length from where it last touched the
+  // grains and clear of the bed as it was at the start, the grains are that start's again
+  // (Simulation::refresh_bed), moved with the box: fresh ground under a lander hopping along
+  // an open surface.
+  bool fresh_bed = false;
 };
 
 // Per-step quantities computed in the force pass at no extra cost.
@@ -118,6 +123,14 @@ class Simulation {
   std::int64_t skipped_steps() const { return skipped_steps_; }
   // The grains in flight that skipped steps move (ballistic_clear), while the skip lasts.
   std::size_t flier_count() const { return fliers_.size(); }
+  // [periodic] fresh_bed: keeps the grains, their lists and the static walls' lists as they
+  // are now (after initialize or restore at the start of a run, before a restart's restore) for
+  // refresh_bed; throws InputError unless the settings follow a body and every static wall is a
+  // plane whose normal lies across the periodic axes (translating the bed along them must not
+  // change what it rests on).
+  void keep_fresh_bed();
+  // The number of times the grains were renewed (refresh_bed), since the start.
+  std::int64_t bed_refreshes() const { return bed_refreshes_; }
   // m/s, the largest grain speed at the last step that moved the grains (the skip's test; kept
   // in the checkpoint so that a restart skips where the straight run does)
   double last_grain_speed() const { return last_grain_speed_; }
@@ -188,9 +201,18 @@ class Simulation {
   // periodic length off the box's centre along that axis, moves the box's bounds (its lengths
   // kept) to centre it there; returns whether the box moved (the lists must then be rebuilt).
   bool follow_body();
+  // [periodic] fresh_bed: whether the followed body is a box length (the longest periodic one,
+  // along the periodic axes) from where it last touched the ground, touches no grain now, and
+  // is clear of the kept bed; then refresh_bed puts the kept grains, moved with the box, in
+  // place of the present ones, rebuilds the walls' lists and computes their forces afresh.
+  bool bed_refresh_due();
+  void refresh_bed();
+  void note_ground_touch();  // after a full step: where the followed body touches the ground
   // Whether body b's bounding sphere is farther from the grains' bounding box (grain_box_,
   // computed here when not valid) than the skin and a grain diameter: no grain can touch it.
   bool body_clear_of_grains(std::size_t b);
+  // The same against `extent` (m, a box holding grains with their radii), along the open axes.
+  bool body_clear_of(const Eigen::AlignedBox3d& extent, std::size_t b) const;
   void pair_contacts();
   void wall_contacts(bool meshes);
   void sum_body_forces();
@@ -244,6 +266,21 @@ class Simulation {
   // The ballistic skip's state: whether the last step was skipped, and the grains it moves with
   // the bodies (slots; empty but while skipping), their pairs (i, j) in the neighbour list, and
   // which slots they are (flier_mask_, sized with fliers_).
+  // [periodic] fresh_bed: the grains, lists and static walls' lists kept at the start, the
+  // box's lower bounds then, the kept grains' extent; where the followed body last touched the
+  // ground (centre of mass), and the renewals so far
+  struct FreshBed {
+    Particles grains;
+    PairList pairs;
+    std::vector<WallContactList> walls;
+    std::vector<MeshContactList> meshes;
+    std::vector<GroupContactList> groups;
+    Vec3 box_lo = Vec3::Zero();
+    Eigen::AlignedBox3d extent;
+  };
+  std::unique_ptr<FreshBed> fresh_;
+  Vec3 last_touch_ = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  std::int64_t bed_refreshes_ = 0;
   bool skipping_ = false;
   std::vector<std::uint32_t> fliers_;
   std::vector<std::array<std::uint32_t, 2>> flier_pairs_;

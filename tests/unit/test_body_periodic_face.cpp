@@ -120,6 +120,17 @@ TEST(BodyPeriodicFace, ABoxThatFollowsTheBodyKeepsItAwayFromTheFaces) {
     EXPECT_NE(m.find("periodic.follow"), std::string::npos) << m;
     EXPECT_NE(m.find("no dynamic [[bodies]] entry has this name"), std::string::npos) << m;
   }
+  // fresh_bed renews the bed under the body the box follows: without follow it is refused
+  try {
+    run(0.0, 0.125, "fresh_bed = true");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("periodic.fresh_bed"), std::string::npos) << m;
+    EXPECT_NE(m.find("needs follow = \"BODY\""), std::string::npos) << m;
+  }
+  // with it, the bed is kept and the run goes on
+  EXPECT_EQ(run(0.0, 0.125, "follow = \"mascot\"\nfresh_bed = true", &centre), "");
 }
 
 }  // namespace
