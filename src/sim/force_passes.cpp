@@ -436,7 +436,8 @@ REGOLITH_FLATTEN PassStats wall_rows(Particles& p, const Wall& wall, WallContact
     if (gap > ctx.bond_reach &&
         std::abs((p.velocity[i] - wall.velocity_at(sp.point)).dot(sp.normal)) * ctx.dt <=
             2 * (gap - ctx.bond_reach)) {
-      store_history(layout, fresh, entry);
+      // (a contact not begun holds the fresh history already: one read instead of the writes)
+      if (history_begun(layout, entry)) store_history(layout, fresh, entry);
       continue;
     }
     ContactHistory h;
