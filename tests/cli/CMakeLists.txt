@@ -85,6 +85,10 @@ regolith_input_error(set_without_value "--set contactk_n: expected key=value" va
 # range (base.toml: 1 mm grains, skin 0.2 mm: 2 x (2 x 0.001 + 0.0002) = 0.0044 m)
 regolith_input_error(periodic_bounds_reversed "base\\.toml: key 'periodic\\.x' = \\[ 0\\.01, -0\\.01 \\]: must be \\[lo, hi\\] with lo < hi" validate ${BASE} --set "periodic.x=[0.01,-0.01]")
 regolith_input_error(periodic_unknown_axis "base\\.toml: key 'periodic\\.w' = .*unknown key" validate ${BASE} --set "periodic.w=[0,1]")
+# [periodic] follow names a dynamic body; fresh_bed needs follow and planes across the periodic axes
+set(BOUNCES ${CMAKE_SOURCE_DIR}/scenarios/mascot_bounces.toml)
+regolith_input_error(periodic_follow_unknown_body "mascot_bounces\\.toml: key 'periodic\\.follow' = 'lander': no dynamic \\[\\[bodies\\]\\] entry has this name" validate ${BOUNCES} --set "periodic.follow=\"lander\"")
+regolith_input_error(periodic_fresh_bed_tilted_floor "mascot_bounces\\.toml: key 'periodic\\.fresh_bed' = true: needs every wall that is no body's to be a fixed plane whose normal lies across the periodic axes .*wall 'floor' is not" validate ${BOUNCES} --set "walls.0.normal=[0.6,0,0.8]")
 regolith_input_error(periodic_box_too_small "base\\.toml: key 'periodic\\.y' = \\[-0\\.002, 0\\.002\\]: the box is 0\\.004 m long along y, less than twice the interaction range .* = 0\\.0044 m\\): a grain would meet two images of another" validate ${BASE} --set "periodic.y=[-0.002,0.002]")
 regolith_input_error(set_index_out_of_range "base\\.toml: key 'grains\\.list\\.5\\.radius' = 1: index 5 is out of range" validate ${BASE} --set grains.list.5.radius=1)
 
