@@ -343,11 +343,17 @@ bool Simulation::fliers_free() const {
   for (std::uint32_t i : fliers_) d_max = std::max(d_max, (x[i] - ref[i]).norm());
   d_max += step_reach;
   if (2 * d_max > skin || wall_list_drift_ + d_max > skin) return false;
+  // (through the nearest image, however far: a body that flew on beside the box is over the
+  // fliers' images, which the next full step, moving the box that follows it, wraps next to it)
+  const PeriodicBox& box = settings_.box;
   for (std::size_t b = 0; b < bodies_->size(); ++b) {
     const Vec3 c = bodies_->com(b);
-    for (std::uint32_t i : fliers_)
-      if ((x[i] - c).norm() - r[i] - body_reach_[b] <= skin + 2 * grain_r_max_ + step_reach)
-        return false;
+    for (std::uint32_t i : fliers_) {
+      Vec3 d = x[i] - c;
+      for (int a = 0; a < 3; ++a)
+        if (box.periodic[a]) d[a] -= box.length(a) * std::round(d[a] / box.length(a));
+      if (d.norm() - r[i] - body_reach_[b] <= skin + 2 * grain_r_max_ + step_reach) return false;
+    }
   }
   return true;
 }

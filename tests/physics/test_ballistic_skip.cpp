@@ -159,5 +159,67 @@ TEST(BallisticSkip, GrainsInFlightFlyOnThroughTheSkipBitForBit) {
   EXPECT_EQ(resumed->skipped_steps() + skipped_mid, skipped->skipped_steps());
 }
 
+// A body that flies on beside a periodic box is over the images of the grains in it. A ball
+// flies down and along x at 1.13 m/s onto a grain in flight, on a patch whose box follows the
+// ball (at full steps only: a skipped step does not move it): it strikes the grain's fifth image.
+// The skip must end when the ball nears that image (the full step then moves the box to the ball
+// and wraps the grain under it), so the strike is the one of the run without the skip.
+TEST(BallisticSkip, AFlierNearABodyThroughAPeriodicImageEndsTheSkip) {
+  const double L = 0.06;
+  struct Meeting {
+    Vec3 flier_velocity;  // m/s, after the strike
+    double max_overlap = 0;
+    std::int64_t skipped = 0, contact_steps = 0;
+  };
+  auto meet = [&](bool skip) {
+    Particles p;
+    p.add(0, Vec3(0.03, 0.03, -0.2), Vec3::Zero(), Vec3::Zero(), 5e-3, 2500, 0);  // the bed
+    p.fix(0);
+    // a grain in flight, so slow (1.5 mm/s) that its list is not rebuilt before the strike: the
+    // box does not move while the ball flies on
+    p.add(1, Vec3(0.03, 0.03, 0.05), Vec3(0, 0, 0.0015), Vec3::Zero(), 5e-3, 2500, 0);
+    BodySpec b = testing::body("ball", 0.05, Vec3(0.03, 0.03, 0.2), 2e-6);
+    b.velocity = Vec3(5 * L / 0.2692, 0, -0.5);  // over the 5th image when it reaches the grain
+    Wall w;
+    w.name = "ball";
+    w.body = 0;
+    w.shape = WallShape::kSphereShell;
+    w.side = WallSide::kOuter;
+    w.shell_radius = 0.01;
+    w.origin0 = b.com;
+    SimulationSettings st = settings(1e-5, Vec3::Zero(), 1e-3);
+    st.box.periodic = {true, true, false};
+    st.box.hi = Vec3(L, L, 0);
+    st.ballistic_skip = skip;
+    st.follow = 0;
+    Simulation sim(p, {w}, {material(0.5, 1.0, 0.3)}, contact(1e4), {}, st);
+    sim.attach_bodies(
+        std::make_unique<RigidBodies>(std::vector<BodySpec>{b}, std::vector<JointSpec>{}));
+    sim.initialize();
+    Meeting m;
+    for (int k = 0; k < 40000; ++k) {  // 0.4 s: the ball comes down 0.2 m and strikes the grain
+      sim.step();
+      m.max_overlap = std::max(m.max_overlap, sim.diagnostics().max_overlap_ratio);
+      if (sim.diagnostics().body_contacts[0] > 0) ++m.contact_steps;
+    }
+    m.flier_velocity = sim.grains.velocity[sim.slot_of(1)];
+    m.skipped = sim.skipped_steps();
+    return m;
+  };
+  const Meeting full = meet(false), skipped = meet(true);
+  std::printf(
+      "without the skip: %lld steps in contact, the grain's velocity after (%.9f, %.9f) "
+      "m/s; with it: %lld skipped, %lld in contact, (%.9f, %.9f) m/s\n",
+      static_cast<long long>(full.contact_steps), full.flier_velocity.x(), full.flier_velocity.z(),
+      static_cast<long long>(skipped.skipped), static_cast<long long>(skipped.contact_steps),
+      skipped.flier_velocity.x(), skipped.flier_velocity.z());
+  EXPECT_EQ(full.skipped, 0);
+  EXPECT_GT(full.contact_steps, 0);
+  EXPECT_LT(full.flier_velocity.z(), -0.1);  // struck down
+  EXPECT_GT(skipped.skipped, 10000);         // the approach skipped
+  EXPECT_EQ(skipped.contact_steps, full.contact_steps);
+  EXPECT_LT((skipped.flier_velocity - full.flier_velocity).norm(), 1e-9);
+}
+
 }  // namespace
 }  // namespace regolith
