@@ -1518,10 +1518,7 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
               "needs follow = \"BODY\": the bed is renewed under the body the box follows");
     for (const Wall& w : s.walls) {  // the bed may be moved along the periodic axes
       if (!s.fresh_bed || w.body >= 0) continue;
-      bool across = w.shape == WallShape::kPlane && w.motion.kind == MotionKind::kFixed;
-      for (int a = 0; a < 3 && across; ++a)
-        across = !s.box.periodic[a] || std::abs(w.frame0(a, 2)) < 1e-12;
-      t.require(across, "fresh_bed",
+      t.require(w.fixed_plane_across(s.box.periodic), "fresh_bed",
                 "needs every wall that is no body's to be a fixed plane whose normal lies across "
                 "the periodic axes (a bed moved along them must rest on it as before); wall '" +
                     w.name + "' is not");

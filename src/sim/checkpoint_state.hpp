@@ -52,8 +52,6 @@ struct CheckpointState {
   // /fingerprint: the scenario the run was started under (a restart under another is refused);
   // no parts in a settled bed's checkpoint and in checkpoints written before it was recorded
   ScenarioFingerprint fingerprint;
-  // m, the periodic box's bounds at the checkpoint (written for periodic runs; a box that follows
-  // a body, [periodic] follow, has moved from the scenario's); absent in older checkpoints
   // a ballistic skip under way at the checkpoint (Simulation::ballistic_clear), and the slots of
   // the grains in flight it moves (absent when none, and in older checkpoints)
   bool skipping = false;
@@ -63,6 +61,8 @@ struct CheckpointState {
   bool has_fresh_bed = false;
   Vec3 fresh_bed_touch = Vec3::Zero();
   std::int64_t bed_refreshes = 0;
+  // m, the periodic box's bounds at the checkpoint (written for periodic runs; a box that follows
+  // a body, [periodic] follow, has moved from the scenario's); absent in older checkpoints
   bool has_box = false;
   Vec3 box_lo = Vec3::Zero(), box_hi = Vec3::Zero();
 

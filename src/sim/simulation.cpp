@@ -175,9 +175,7 @@ void Simulation::step() {
     return;
   }
   grain_box_valid_ = false;
-  fliers_.clear();  // (a full step: the grains' extent holds them all again)
-  flier_pairs_.clear();
-  flier_mask_.clear();
+  clear_fliers();  // (a full step: the grains' extent holds them all again)
   const auto start = Profile::Clock::now();
   ctx_.threads = governor_.threads();
   const double dt = settings_.dt;
@@ -256,10 +254,7 @@ bool Simulation::ballistic_clear() {
     return true;
   };
   if (!was_skipping) {  // a skip would begin: which grains fly, and whether they fly free
-    fliers_.clear();
-    flier_pairs_.clear();
-    flier_mask_.clear();
-    grain_box_valid_ = false;  // (its extent leaves the fliers out)
+    clear_fliers();     // (and the grains' extent, which leaves the fliers out)
     if (!(last_grain_speed_ < settings_.ballistic_grain_speed)) {
       // grains in flight, looked for at every kFlierStride-th step only: a bed in motion under
       // the body would otherwise pay the search at every step (the step index makes it the same
@@ -267,10 +262,7 @@ bool Simulation::ballistic_clear() {
       const bool found = step_index_ % kFlierStride == 0 && find_fliers() && bodies_clear() &&
                          fliers_fly_free_of_walls();
       if (!found) {
-        fliers_.clear();
-        flier_pairs_.clear();
-        flier_mask_.clear();
-        grain_box_valid_ = false;
+        clear_fliers();
         return false;
       }
     }
@@ -278,6 +270,13 @@ bool Simulation::ballistic_clear() {
   if (!fliers_free() || !bodies_clear()) return false;
   skipping_ = true;
   return true;
+}
+
+void Simulation::clear_fliers() {
+  fliers_.clear();
+  flier_pairs_.clear();
+  flier_mask_.clear();
+  grain_box_valid_ = false;
 }
 
 bool Simulation::find_fliers() {
@@ -371,15 +370,23 @@ bool Simulation::body_clear_of(const Eigen::AlignedBox3d& extent, std::size_t b)
   return std::sqrt(d2) - body_reach_[b] > settings_.skin + 2 * grain_r_max_;
 }
 
+namespace {
+// m, the box holding the grains with their radii, but for those `leave_out` marks (if not empty).
+Eigen::AlignedBox3d grain_extent(const Particles& p, const std::vector<char>& leave_out) {
+  Eigen::AlignedBox3d box;
+  box.setEmpty();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!leave_out.empty() && leave_out[i]) continue;
+    box.extend(Vec3(p.position[i] - Vec3::Constant(p.radius[i])));
+    box.extend(Vec3(p.position[i] + Vec3::Constant(p.radius[i])));
+  }
+  return box;
+}
+}  // namespace
+
 bool Simulation::body_clear_of_grains(std::size_t b) {
   if (!grain_box_valid_) {
-    grain_box_.setEmpty();
-    const bool some_fly = !flier_mask_.empty();
-    for (std::size_t i = 0; i < grains.size(); ++i) {
-      if (some_fly && flier_mask_[i]) continue;  // (fliers_free tests them one by one)
-      grain_box_.extend(Vec3(grains.position[i] - Vec3::Constant(grains.radius[i])));
-      grain_box_.extend(Vec3(grains.position[i] + Vec3::Constant(grains.radius[i])));
-    }
+    grain_box_ = grain_extent(grains, flier_mask_);  // (fliers_free tests them one by one)
     grain_box_valid_ = true;
   }
   return body_clear_of(grain_box_, b);
@@ -569,15 +576,10 @@ bool Simulation::follow_body() {
 void Simulation::keep_fresh_bed() {
   if (settings_.follow < 0 || !bodies_)
     throw std::logic_error("keep_fresh_bed: the settings follow no body");
-  for (const Wall& w : walls) {
-    if (w.body >= 0) continue;
-    bool across = w.shape == WallShape::kPlane && w.motion.kind == MotionKind::kFixed;
-    for (int a = 0; a < 3 && across; ++a)
-      across = !settings_.box.periodic[a] || std::abs(w.frame0(a, 2)) < 1e-12;
-    if (!across)
+  for (const Wall& w : walls)  // (the scenario reader refuses these, naming the wall)
+    if (w.body < 0 && !w.fixed_plane_across(settings_.box.periodic))
       throw std::logic_error("keep_fresh_bed: wall '" + w.name +
                              "' is no fixed plane across the periodic axes");
-  }
   fresh_ = std::make_unique<FreshBed>();
   FreshBed& f = *fresh_;
   f.grains = grains;
@@ -586,11 +588,7 @@ void Simulation::keep_fresh_bed() {
   f.meshes = mesh_lists_;
   f.groups = group_lists_;
   f.box_lo = settings_.box.lo;
-  f.extent.setEmpty();
-  for (std::size_t i = 0; i < grains.size(); ++i) {
-    f.extent.extend(Vec3(grains.position[i] - Vec3::Constant(grains.radius[i])));
-    f.extent.extend(Vec3(grains.position[i] + Vec3::Constant(grains.radius[i])));
-  }
+  f.extent = grain_extent(grains, {});
   if (!(last_touch_ == last_touch_)) last_touch_ = bodies_->com(std::size_t(settings_.follow));
 }
 
@@ -645,10 +643,7 @@ void Simulation::refresh_bed() {
   for (const Vec3& v : grains.velocity) v2 = std::max(v2, v.squaredNorm());
   last_grain_speed_ = std::sqrt(v2);
   skipping_ = false;
-  fliers_.clear();
-  flier_pairs_.clear();
-  flier_mask_.clear();
-  grain_box_valid_ = false;
+  clear_fliers();
   // once a hop: the next renewal waits for the body to touch the ground again
   last_touch_ = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   ++bed_refreshes_;

@@ -125,9 +125,9 @@ class Simulation {
   std::size_t flier_count() const { return fliers_.size(); }
   // [periodic] fresh_bed: keeps the grains, their lists and the static walls' lists as they
   // are now (after initialize or restore at the start of a run, before a restart's restore) for
-  // refresh_bed; throws InputError unless the settings follow a body and every static wall is a
-  // plane whose normal lies across the periodic axes (translating the bed along them must not
-  // change what it rests on).
+  // refresh_bed; throws std::logic_error unless the settings follow a body and every static wall
+  // is a fixed plane whose normal lies across the periodic axes (translating the bed along them
+  // must not change what it rests on; the scenario reader refuses other walls, naming them).
   void keep_fresh_bed();
   // The number of times the grains were renewed (refresh_bed), since the start.
   std::int64_t bed_refreshes() const { return bed_refreshes_; }
@@ -223,9 +223,10 @@ class Simulation {
   bool find_fliers();
   // Whether no flier is a candidate of a static wall's list; then collects their pairs.
   bool fliers_fly_free_of_walls();
+  // Every flier still free (its pairs apart, clear of the bodies), none near the lists' triggers.
   bool fliers_free() const;
-  void mark_fliers();  // flier_mask_ and flier_pairs_ from fliers_ and the neighbour list  // every
-                       // flier still free, and the lists' triggers not reached
+  void mark_fliers();   // flier_mask_ and flier_pairs_ from fliers_ and the neighbour list
+  void clear_fliers();  // no fliers (a full step, or no skip); the grains' extent recomputed
   void ballistic_step();
   void compute_forces();
   void group_pass(std::size_t group, const PassContext& ctx);

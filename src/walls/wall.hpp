@@ -3,6 +3,8 @@
 // (walls/wall_contacts.hpp) turns the answer into a contact with the common contact law.
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -114,6 +116,14 @@ struct Wall {
   double extent() const;
   // An upper bound on how far any surface point moves between times t0 and t1 (m).
   double displacement_bound(double t0, double t1) const;
+  // Whether the wall is a fixed plane whose normal has no component along the axes marked in
+  // `along` (the periodic ones): a translation along them leaves it where it was.
+  bool fixed_plane_across(const std::array<bool, 3>& along) const {
+    if (shape != WallShape::kPlane || motion.kind != MotionKind::kFixed) return false;
+    for (int a = 0; a < 3; ++a)
+      if (along[a] && std::abs(frame0(a, 2)) >= 1e-12) return false;
+    return true;
+  }
 };
 
 }  // namespace regolith
