@@ -35,13 +35,7 @@ Flight fly(bool skip) {
     p.add(k, Vec3(0.03 * (k - 1), 0, 0), Vec3::Zero(), Vec3::Zero(), r, 2500, 0);
   BodySpec b = testing::body("ball", 0.05, Vec3(0, 0, 0.08), 0.05 * 0.4 * 0.02 * 0.02);
   b.velocity = Vec3(0, 0, -0.5);  // m/s: strikes the middle grain after ~0.11 s
-  Wall w;
-  w.name = "ball";
-  w.body = 0;
-  w.shape = WallShape::kSphereShell;
-  w.side = WallSide::kOuter;
-  w.shell_radius = 0.02;
-  w.origin0 = b.com;
+  const Wall w = testing::shell_wall("ball", 0, 0.02, b.com);
   SimulationSettings st = settings(dt, Vec3::Zero(), 1e-3);
   st.ballistic_skip = skip;
   Simulation sim(p, {w}, {material(0.5, 1.0, 0.3)}, contact(1e4), {}, st);
@@ -88,13 +82,7 @@ std::unique_ptr<Simulation> thrown(bool skip) {
   p.add(3, Vec3(0, 0, 0.03), Vec3(0.001, 0, 0.3), Vec3::Zero(), r, 2500, 0);
   BodySpec b = testing::body("ball", 0.05, Vec3(1.0, 0, 0.2), 0.05 * 0.4 * 0.02 * 0.02);
   b.velocity = Vec3(0, 0.01, 0.1);
-  Wall w;
-  w.name = "ball";
-  w.body = 0;
-  w.shape = WallShape::kSphereShell;
-  w.side = WallSide::kOuter;
-  w.shell_radius = 0.02;
-  w.origin0 = b.com;
+  const Wall w = testing::shell_wall("ball", 0, 0.02, b.com);
   SimulationSettings st = settings(dt, Vec3(0, 0, -1.0), 1e-3);
   st.ballistic_skip = skip;
   auto sim = std::make_unique<Simulation>(p, std::vector<Wall>{w},
@@ -180,13 +168,7 @@ TEST(BallisticSkip, AFlierNearABodyThroughAPeriodicImageEndsTheSkip) {
     p.add(1, Vec3(0.03, 0.03, 0.05), Vec3(0, 0, 0.0015), Vec3::Zero(), 5e-3, 2500, 0);
     BodySpec b = testing::body("ball", 0.05, Vec3(0.03, 0.03, 0.2), 2e-6);
     b.velocity = Vec3(5 * L / 0.2692, 0, -0.5);  // over the 5th image when it reaches the grain
-    Wall w;
-    w.name = "ball";
-    w.body = 0;
-    w.shape = WallShape::kSphereShell;
-    w.side = WallSide::kOuter;
-    w.shell_radius = 0.01;
-    w.origin0 = b.com;
+    const Wall w = testing::shell_wall("ball", 0, 0.01, b.com);
     SimulationSettings st = settings(1e-5, Vec3::Zero(), 1e-3);
     st.box.periodic = {true, true, false};
     st.box.hi = Vec3(L, L, 0);

@@ -36,13 +36,7 @@ std::unique_ptr<Simulation> raft_and_ball() {
             Vec3::Zero(), r, rho, 0);
   BodySpec b = testing::body("ball", 0.05, Vec3(0.025, 0.03, 0.04), 0.05 * 0.4 * 1e-4);
   b.velocity = Vec3(0.3, 0.0, -0.5);
-  Wall w;
-  w.name = "ball";
-  w.body = 0;
-  w.shape = WallShape::kSphereShell;
-  w.side = WallSide::kOuter;
-  w.shell_radius = 0.01;
-  w.origin0 = b.com;
+  const Wall w = testing::shell_wall("ball", 0, 0.01, b.com);
   SimulationSettings st = settings(dt, Vec3(0, 0, -g), 1e-3);
   st.box.periodic = {true, true, false};
   st.box.lo = Vec3::Zero();

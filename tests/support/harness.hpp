@@ -55,6 +55,18 @@ inline BodySpec body(const char* name, double mass, const Vec3& com, double mome
   return b;
 }
 
+// The outer shell of radius r about `com`, as the wall of body `body` (a ball of a body).
+inline Wall shell_wall(const char* name, int body, double r, const Vec3& com) {
+  Wall w;
+  w.name = name;
+  w.body = body;
+  w.shape = WallShape::kSphereShell;
+  w.side = WallSide::kOuter;
+  w.shell_radius = r;
+  w.origin0 = com;
+  return w;
+}
+
 inline SimulationSettings settings(double dt, Vec3 gravity = Vec3::Zero(), double skin = 1e-3,
                                    int threads = 1) {
   SimulationSettings s;

@@ -111,24 +111,24 @@ TEST(BodyPeriodicFace, ABoxThatFollowsTheBodyKeepsItAwayFromTheFaces) {
   // within an eighth of the length of the centre, the box stays put
   EXPECT_EQ(run(0.05, 0.125, "follow = \"mascot\"", &centre), "");
   EXPECT_DOUBLE_EQ(centre, 0.0);
+  // the message of the InputError the [periodic] lines raise (empty if none)
+  const auto refused = [](const std::string& periodic) -> std::string {
+    try {
+      run(0.0, 0.125, periodic);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
   // the body must be a dynamic body of the scenario
-  try {
-    run(0.0, 0.125, "follow = \"lander\"");
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("periodic.follow"), std::string::npos) << m;
-    EXPECT_NE(m.find("no dynamic [[bodies]] entry has this name"), std::string::npos) << m;
-  }
+  const std::string unknown = refused("follow = \"lander\"");
+  EXPECT_NE(unknown.find("periodic.follow"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("no dynamic [[bodies]] entry has this name"), std::string::npos)
+      << unknown;
   // fresh_bed renews the bed under the body the box follows: without follow it is refused
-  try {
-    run(0.0, 0.125, "fresh_bed = true");
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("periodic.fresh_bed"), std::string::npos) << m;
-    EXPECT_NE(m.find("needs follow = \"BODY\""), std::string::npos) << m;
-  }
+  const std::string alone = refused("fresh_bed = true");
+  EXPECT_NE(alone.find("periodic.fresh_bed"), std::string::npos) << alone;
+  EXPECT_NE(alone.find("needs follow = \"BODY\""), std::string::npos) << alone;
   // with it, the bed is kept and the run goes on
   EXPECT_EQ(run(0.0, 0.125, "follow = \"mascot\"\nfresh_bed = true", &centre), "");
 }

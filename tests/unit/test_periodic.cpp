@@ -368,13 +368,7 @@ TEST(Periodic, ABoxThatFollowsABodyLeavesTheGrainsWhereTheyWere) {
     st.follow = follow ? 0 : -1;
     BodySpec b = testing::body("ball", 0.05, Vec3(0.5 * side, 0.5 * side, 0.2), 2e-6);
     b.velocity = Vec3(3.0, 1.5, 0.0);  // m/s: 6 cm along x in 2,000 steps, a box length
-    Wall w;
-    w.name = "ball";
-    w.body = 0;
-    w.shape = WallShape::kSphereShell;
-    w.side = WallSide::kOuter;
-    w.shell_radius = 0.01;
-    w.origin0 = b.com;
+    const Wall w = testing::shell_wall("ball", 0, 0.01, b.com);
     auto sim = std::make_unique<Simulation>(
         std::move(p), std::vector<Wall>{testing::floor_plane(), w},
         std::vector<Material>{testing::material(0.5, 0.5, 0.5, 0.1)},
